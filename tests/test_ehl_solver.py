@@ -93,6 +93,45 @@ def test_grid_convergence_on_a_cam_flank():
     assert max(a.load_residual, b.load_residual) <= 1e-6
 
 
+def _dimensionless_point(M, U, srr, lub, radius=0.02):
+    """(w, R, u_e, u_s) of Moes's M (sum velocity), the mean-speed number U and SRR."""
+    u = U * E_PRIME * radius / lub.eta0
+    return M * math.sqrt(2.0 * U) * E_PRIME * radius, radius, u, srr * u
+
+
+def test_grid_error_is_second_order_and_extrapolation_removes_it():
+    # M = 30 (p_H 1.05 GPa): one grid leaves h_c thin by ~ C dX^2; the Richardson pair of
+    # 513 (+ 257) nodes then matches the pair of 1025 (+ 513) within 0.2 %
+    lub = ehl.load_lubricant()
+    w, r, u, us = _dimensionless_point(30.0, 1e-11, 10.0, lub)
+    args = (w, r, E_PRIME, u, us, lub)
+    single = [ehl.solve_line_contact(*args, n_nodes=n, extrapolate=False) for n in (513, 1025)]
+    rich = [ehl.solve_line_contact(*args, n_nodes=n) for n in (513, 1025)]
+    assert abs(rich[0].h_c / rich[1].h_c - 1) < 2e-3
+    assert abs(rich[0].h_min / rich[1].h_min - 1) < 2e-3
+    e513, e1025 = (1 - s.h_c / rich[1].h_c for s in single)
+    assert e513 > 0.01  # one 513-node grid is more than 1 % thin here
+    assert e513 / e1025 == pytest.approx(4.0, rel=0.15)  # halving dX quarters the error
+    assert rich[0].grid_correction == pytest.approx(rich[0].h_c / single[0].h_c - 1)
+    # the load exponent is extrapolated with the film: within 0.01 of the finer pair's
+    n = [-x.dh_c_dw * w / x.h_c for x in rich]
+    assert abs(n[0] - n[1]) < 0.01
+
+
+def test_auto_grid_follows_a_shear_thinned_film():
+    # SRR 50 at M = 56: Eyring thinning leaves h_c ~ 1/6 of the Newtonian estimate, too thin
+    # for the 513 nodes that estimate asks for
+    lub = ehl.load_lubricant()
+    w, r, u, us = _dimensionless_point(56.2, 1.69e-11, 49.5, lub)
+    assert ehl.nodes_needed(w, r, E_PRIME, u, lub) == 513
+    given = ehl.solve_line_contact(w, r, E_PRIME, u, us, lub, n_nodes=513)
+    assert "grid coarse for the film" in given.flag
+    auto = ehl.solve_line_contact(w, r, E_PRIME, u, us, lub)
+    assert auto.x.size == 1025 and "coarse" not in auto.flag
+    fine = ehl.solve_line_contact(w, r, E_PRIME, u, us, lub, n_nodes=2049)
+    assert abs(auto.h_c / fine.h_c - 1) < 2e-3
+
+
 @pytest.mark.parametrize("definition", ["central", "minimum", "approach"])
 def test_film_stiffness_routes_agree(definition):
     lub = ehl.load_lubricant()

@@ -28,7 +28,12 @@ import pandas as pd
 
 from vtlib import _validate as V
 from vtlib.cam import flat_tappet_kinematics
-from vtlib.ehl.solver import EHLConvergenceError, nodes_needed, solve_line_contact
+from vtlib.ehl.solver import (
+    MIN_AUTO_NODES,
+    EHLConvergenceError,
+    nodes_needed,
+    solve_line_contact,
+)
 
 
 def cycle(
@@ -41,7 +46,7 @@ def cycle(
     e_prime,
     cam_angles_deg=None,
     roughness=0.2e-6,
-    n_nodes=513,
+    n_nodes="auto",
     entrainment_floor=0.05,
     unloaded_force=None,
     evaluator=None,
@@ -65,8 +70,9 @@ def cycle(
         Cam angles [deg]; default 720 angles, 0.5 deg apart.
     roughness : float
         Composite roughness [m] for the lambda ratio.
-    n_nodes : int
-        Solver grid.
+    n_nodes : int or "auto"
+        Solver grid (default: the solver's choice per angle; a given count is raised to
+        :func:`vtlib.ehl.nodes_needed` where the regime needs more).
     entrainment_floor : float
         Smallest |u_e| solved for [m/s] (see module docstring).
     unloaded_force : float, optional
@@ -132,9 +138,12 @@ def cycle(
                 fl.append(s.flag)
         else:
             r = None
-            nn = max(n_nodes, nodes_needed(w, R, ep, ue, lubricant))
-            if nn > n_nodes:
-                fl.append(f"{nn} nodes")
+            if n_nodes == "auto":
+                nn = "auto"
+            else:
+                nn = max(n_nodes, nodes_needed(w, R, ep, ue, lubricant))
+                if nn > n_nodes:
+                    fl.append(f"{nn} nodes")
             for attempt in (prev, None):
                 try:
                     r = solve_line_contact(
@@ -156,6 +165,10 @@ def cycle(
                 prev = None
             else:
                 prev = r
+                if nn == "auto" and r.x.size > MIN_AUTO_NODES:
+                    fl.append(f"{r.x.size} nodes")
+                if r.flag:
+                    fl.append(r.flag)
                 cols["h_c"][i], cols["h_min"][i], cols["p_max"][i] = r.h_c, r.h_min, r.p_max
                 cols["K"][i] = -L / r.dh_c_dw
                 cols["Kmin"][i] = -L / r.dh_min_dw

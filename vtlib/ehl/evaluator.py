@@ -79,7 +79,9 @@ SRR_RANGE = (0.0, 200.0, 9)
 # they continue the last solved cell along M (g linearly in ln M); evaluate() flags them
 # "clamped"
 P_CAP = 2.0e9
-TABLE_NODES = 513
+# grid of the second attempt when a cell does not converge on the solver's own choice
+FALLBACK_NODES = 2049
+TABLE_NODES = "auto"  # the solver's grid choice, with Richardson extrapolation
 INTERPOLATION = (
     "log_hc_ratio: cubic Hermite along ln M (nodal slopes from n_c, the Newton system's load "
     "exponent) x Catmull-Rom along ln U and ln(1 + SRR); dh_c/dw from the derivative of the "
@@ -390,7 +392,8 @@ def _solve_point(M, U, srr, lub, ep, R=0.02, n_nodes=TABLE_NODES, previous=None)
 
     u = U * ep * R / lub.eta0
     w = M * math.sqrt(2.0 * U) * ep * R
-    n_nodes = max(n_nodes, nodes_needed(w, R, ep, u, lub))
+    if n_nodes != "auto":
+        n_nodes = max(n_nodes, nodes_needed(w, R, ep, u, lub))
     return solve_line_contact(w, R, ep, u, srr * u, lub, n_nodes=n_nodes, previous=previous), (
         w,
         R,
@@ -405,9 +408,10 @@ def _build_line(args):
     Cells above P_CAP (and cells that do not converge) continue the last solved one: the
     other fields are repeated, g is extended linearly in ln M with its slope there, so the
     cubic interpolant stays smooth up to the cap. Returns (values (n_fields, n_M), cells
-    solved on the finer grid, cells not converged, CPU seconds).
+    solved on the fallback grid, cells not converged, CPU seconds, grid sizes used).
     """
     Ms, U, srr, lub, ep, n_nodes = args
+    grids = []
     cpu = time.process_time()
     L = lub.alpha * ep * (2.0 * U) ** 0.25
     vals = np.empty((len(FIELDS), len(Ms)))
@@ -426,9 +430,9 @@ def _build_line(args):
         try:
             r, (w, R, u, us) = _solve_point(M, U, srr, lub, ep, n_nodes=n_nodes, previous=prev)
         except EHLConvergenceError:
-            # the 513-node grid cannot resolve this cell: a finer grid, else extend
+            # the solver's grid cannot resolve this cell: a finer grid, else extend
             try:
-                r, (w, R, u, us) = _solve_point(M, U, srr, lub, ep, n_nodes=2 * n_nodes - 1)
+                r, (w, R, u, us) = _solve_point(M, U, srr, lub, ep, n_nodes=FALLBACK_NODES)
                 fine.append([float(M), float(U), float(srr)])
             except EHLConvergenceError:
                 if i > 0:
@@ -439,6 +443,7 @@ def _build_line(args):
                 prev = None
                 continue
         prev = r
+        grids.append(int(r.x.size))
         hm = _moes_hc(w, R, ep, u, lub.eta0, lub.alpha)
         vals[:, i] = (
             math.log(r.h_c / hm),
@@ -447,7 +452,7 @@ def _build_line(args):
             math.log(r.p_max / r.hertz_pressure),
             r.traction_per_length / w,
         )
-    return vals, fine, failed, time.process_time() - cpu
+    return vals, fine, failed, time.process_time() - cpu, grids
 
 
 def build_table(
@@ -470,7 +475,11 @@ def build_table(
     table = np.empty((len(FIELDS), Ms.size, Us.size, Ss.size))
     fine, failed = [], []
     t0 = time.perf_counter()
-    jobs = [(j, k) for j in range(Us.size) for k in range(Ss.size)]
+    # the lines of fast speed and high slide-to-roll ratio need the finest grids: first, so
+    # that the pool's two processes finish together
+    jobs = sorted(
+        ((j, k) for j in range(Us.size) for k in range(Ss.size)), key=lambda t: -(t[0] + t[1])
+    )
     tasks = [(Ms, Us[j], Ss[k], lub, ep, n_nodes) for j, k in jobs]
     if workers > 1:
         from concurrent.futures import ProcessPoolExecutor
@@ -480,7 +489,10 @@ def build_table(
     else:
         results = [_build_line(a) for a in tasks]
     cpu = 0.0
-    for (j, k), (vals, f, x, c) in zip(jobs, results, strict=True):
+    grids = {}
+    for (j, k), (vals, f, x, c, g) in zip(jobs, results, strict=True):
+        for n in g:
+            grids[str(n)] = grids.get(str(n), 0) + 1
         table[:, :, j, k] = vals
         fine += f
         failed += x
@@ -505,7 +517,11 @@ def build_table(
             "Hertz pressure cap [Pa]": P_CAP,
         },
         "n_nodes": n_nodes,
-        "cells solved on the finer grid (M, U, SRR)": fine,
+        "grid": "solve_line_contact(n_nodes='auto'): nodes_needed, doubled while the solved "
+        "film is too thin for the spacing; Richardson extrapolation of h_c, h_min and their "
+        "load derivatives with the solve on every other node",
+        "cells per grid size (nodes: cells)": dict(sorted(grids.items(), key=lambda t: int(t[0]))),
+        f"cells solved on the fallback grid of {FALLBACK_NODES} nodes (M, U, SRR)": fine,
         "cells not converged, continued from the previous M (M, U, SRR)": failed,
         "lubricant": _lubricant_dict(lub),
         "e_prime": ep,

@@ -29,7 +29,7 @@ H_est comes from the Moes formula.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -42,6 +42,15 @@ MIN_NODES = 65
 # both scale with sqrt(2 H); measured h_c grid errors: ~0.3 % at dX = sqrt(2H)/40,
 # ~1 % at /40 for M = 20, ~3 % at /20, >10 % at /9 (M = 180, 513 nodes)
 NODES_PER_SQRT_2H = 15.0
+# a-posteriori limit on the solved central film H_c (the Richardson pair keeps h_c within
+# about 0.5 % of the fine-grid limit down to sqrt(2 H_c)/dX = 7, measured at M = 56, SRR = 115)
+FILM_NODES_PER_SQRT_2H = 8.0
+MIN_AUTO_NODES = 513
+# Hertzian film (Moes's estimate) below which the elastic length sets the grid
+# (required_spacing's second branch): there the grid error of h_c is large and second order
+# in the spacing, and the load derivatives are extrapolated with the film
+ELASTIC_H = 1.125
+MAX_AUTO_NODES = 2049
 
 
 class EHLConvergenceError(RuntimeError):
@@ -78,6 +87,8 @@ class EHLResult:
     hertz_half_width b [m], hertz_pressure p_H [Pa], moes_M, moes_L : dimensionless groups
     load_per_length, radius, e_prime, entrainment_velocity, sliding_velocity, squeeze : inputs
     flag : "" or a note (e.g. "squeeze")
+    grid_correction : relative change of h_c made by the grid extrapolation,
+        h_c / h_c(finest grid) - 1 (nan: not extrapolated)
     """
 
     x: np.ndarray
@@ -106,6 +117,7 @@ class EHLResult:
     squeeze: float | None
     reference_depth: float
     flag: str = ""
+    grid_correction: float = math.nan
     # warm-start state (dimensionless grid and solution), not part of the physics
     _state: dict = field(default=None, repr=False, compare=False)
 
@@ -536,7 +548,7 @@ def solve_line_contact(
     entrainment_velocity,
     sliding_velocity=0.0,
     lubricant=None,
-    n_nodes=513,
+    n_nodes="auto",
     previous=None,
     squeeze=None,
     roughness=None,
@@ -544,6 +556,7 @@ def solve_line_contact(
     tol=1e-9,
     max_iter=60,
     method="newton",
+    extrapolate=True,
 ) -> EHLResult:
     """Solve the steady (or squeeze) line-contact EHL problem.
 
@@ -562,8 +575,12 @@ def solve_line_contact(
         u_s = u1 - u2 [m/s] (Ree-Eyring flow factor and traction).
     lubricant : Lubricant
         Default: ``load_lubricant()``.
-    n_nodes : int
-        Grid nodes (odd numbers put a node at x = 0).
+    n_nodes : int or "auto"
+        Grid nodes (odd numbers put a node at x = 0). "auto" (default): the a-priori rule
+        (:func:`nodes_needed`, from Moes's film), then doubled while the solved central film
+        is too thin for the spacing (dX > sqrt(2 H_c)/8, up to 2049 nodes). A given count is
+        checked a priori (ValueError if too coarse for Moes's film) and a posteriori (a note
+        in ``flag`` if too coarse for the solved film).
     previous : EHLResult, optional
         Warm start: its grid is reused when it still suits the regime.
     squeeze : float, optional
@@ -578,6 +595,18 @@ def solve_line_contact(
     method : {"newton", "plain"}
         "plain": dense Newton on the full system from a cold start each time (benchmark
         reference, no warm start, no continuation).
+    extrapolate : bool
+        Richardson extrapolation of the film values to zero grid spacing (default). The
+        discretisation error of h_c and h_min is second order in the spacing with a
+        constant that grows with M (one grid of ``n_nodes`` leaves h_c 0.1-0.5 % thin at
+        M <= 3 and 1-4 % thin at M = 10-100); a second solve on every other node (warm
+        started from this one, about a quarter of its cost) gives
+        h = (4 h_fine - h_coarse) / 3 for h_c and h_min, for their load derivatives where the
+        elastic length sets the grid (Moes's Hertzian film below ``ELASTIC_H``; in thicker
+        films the fine grid's load exponent is kept), and the
+        lambda ratio from that h_min. x, p, h, p_max, traction and the approach are those of
+        the ``n_nodes`` grid. ``grid_correction`` records the change of h_c. Not applied with
+        ``method="plain"``, below 2 * 65 - 1 nodes, or when the coarse solve fails.
 
     Returns
     -------
@@ -591,6 +620,171 @@ def solve_line_contact(
     EHLConvergenceError
         Newton failed, also after continuation.
     """
+    auto = isinstance(n_nodes, str)
+    if auto and n_nodes != "auto":
+        raise ValueError(f"n_nodes must be an integer >= {MIN_NODES} or 'auto', got {n_nodes!r}")
+    kw = dict(
+        load_per_length=load_per_length,
+        radius=radius,
+        e_prime=e_prime,
+        entrainment_velocity=entrainment_velocity,
+        sliding_velocity=sliding_velocity,
+        lubricant=lubricant,
+        n_nodes=n_nodes,
+        previous=previous,
+        squeeze=squeeze,
+        roughness=roughness,
+        reference_depth=reference_depth,
+        tol=tol,
+        max_iter=max_iter,
+        method=method,
+    )
+    if not auto:
+        res = _solve_extrapolated(extrapolate, **kw)
+        need = _film_nodes(res)
+        if need > n_nodes:
+            h_film = res.h_c * res.radius / res.hertz_half_width**2
+            note = (
+                f"grid coarse for the film: h_c is {h_film:.3g} Hertz units, {need} nodes "
+                "would resolve it"
+            )
+            res = replace(res, flag=f"{res.flag}; {note}" if res.flag else note)
+        return res
+    # "auto": the grid of the a-priori rule (Moes's film), refined while the solved film is
+    # thinner than that estimate allows (shear thinning at high slide-to-roll ratio can make
+    # h_c twenty times thinner than the Newtonian estimate)
+    V.positive("load_per_length", load_per_length, "N/m")
+    V.positive("radius", radius, "m")
+    V.positive("e_prime", e_prime, "Pa")
+    ue = V.finite("entrainment_velocity", entrainment_velocity, "m/s")
+    lub = _default_lubricant(lubricant)
+    n = MIN_AUTO_NODES if ue == 0.0 else nodes_needed(load_per_length, radius, e_prime, ue, lub)
+    st = previous._state if previous is not None else None
+    if st is not None and st.get("refined") and st["n"] > n:
+        n = st["n"]  # the previous solve needed a finer grid for its film: start there
+    while True:
+        warm = previous if st is not None and st["n"] == n else None
+        res = _solve_extrapolated(extrapolate, **dict(kw, lubricant=lub, n_nodes=n, previous=warm))
+        need = _film_nodes(res)
+        if need <= n or n >= MAX_AUTO_NODES:
+            break
+        n = 2 * n - 1
+    res._state["refined"] = n > (
+        MIN_AUTO_NODES if ue == 0.0 else nodes_needed(load_per_length, radius, e_prime, ue, lub)
+    )
+    return res
+
+
+def _default_lubricant(lubricant):
+    from vtlib.ehl.lubricant import load_lubricant
+
+    return load_lubricant() if lubricant is None else lubricant
+
+
+def _film_nodes(res):
+    """Node count (2^k + 1) whose spacing suits the solved central film (a-posteriori rule)."""
+    if res.squeeze is not None and res.entrainment_velocity == 0.0:
+        return res.x.size
+    b = res.hertz_half_width
+    hc = res.h_c * res.radius / b**2
+    span = (res.x[-1] - res.x[0]) / b
+    n = MIN_AUTO_NODES
+    while span / (n - 1) > math.sqrt(2.0 * hc) / FILM_NODES_PER_SQRT_2H and n < MAX_AUTO_NODES:
+        n = 2 * n - 1
+    return n
+
+
+def _solve_extrapolated(extrapolate, **kw):
+    """One solve (``kw``: the arguments of :func:`_solve`) and, with ``extrapolate``, its
+    Richardson partner on every other node."""
+    fine = _solve(**kw)
+    n_nodes, previous = kw["n_nodes"], kw["previous"]
+    if not extrapolate or kw["method"] == "plain" or n_nodes < 2 * MIN_NODES - 1:
+        return fine
+    st = fine._state
+    X = st["X"]
+    prev_st = previous._state if previous is not None else None
+    delta = None
+    if prev_st is not None and prev_st["X"] is X and "coarse" in prev_st:
+        grid = prev_st["coarse"]
+        # the coarse-minus-fine difference of the previous pair predicts this one's
+        delta = prev_st.get("coarse_delta")
+    else:
+        Xc = X[::2] if X.size % 2 else np.linspace(X[0], X[-1], (X.size + 1) // 2)
+        Kc = kernel_matrix(Xc.size, Xc[1] - Xc[0])
+        grid = (Xc, Kc, -Kc[:, 1:-1] / math.pi)
+    st["coarse"] = grid
+    Pc = st["P"][::2] if X.size % 2 else np.interp(grid[0], X, st["P"])
+    H0c = st["H0"]
+    if delta is not None:
+        Pc = np.maximum(Pc + delta[0], 0.0)
+        H0c = H0c + delta[1]
+    try:
+        coarse = _solve(
+            **dict(
+                kw,
+                n_nodes=grid[0].size,
+                previous=None,
+                roughness=None,
+                method="newton",
+                _grid=grid,
+                _warm=(Pc, H0c),
+            )
+        )
+    except EHLConvergenceError:
+        return fine
+    cs = coarse._state
+    fP = st["P"][::2] if X.size % 2 else np.interp(grid[0], X, st["P"])
+    st["coarse_delta"] = (cs["P"] - fP, cs["H0"] - st["H0"])
+
+    def rich(a, b):
+        return (4.0 * a - b) / 3.0
+
+    h_c = rich(fine.h_c, coarse.h_c)
+    h_min = rich(fine.h_min, coarse.h_min)
+    if not (h_c > 0.0 and h_min > 0.0):
+        return fine
+    if math.isfinite(fine.moes_M) and _moes_hc_hertzian(fine.moes_M, fine.moes_L) < ELASTIC_H:
+        dh_c_dw = rich(fine.dh_c_dw, coarse.dh_c_dw)
+        dh_min_dw = rich(fine.dh_min_dw, coarse.dh_min_dw)
+    else:
+        # thick film: the every-other-node grid's load derivative is not yet second order
+        # (rigid-isoviscous: n = -dln h/dln w is 0.970 there, 1.001 on 513 nodes, exact 1), so
+        # the fine grid's load exponent is kept: d h / d w scaled with h
+        dh_c_dw = fine.dh_c_dw * h_c / fine.h_c
+        dh_min_dw = fine.dh_min_dw * h_min / fine.h_min
+    return replace(
+        fine,
+        h_c=h_c,
+        h_min=h_min,
+        dh_c_dw=dh_c_dw,
+        dh_min_dw=dh_min_dw,
+        lambda_ratio=math.nan if kw["roughness"] is None else h_min / kw["roughness"],
+        iterations=fine.iterations + coarse.iterations,
+        grid_correction=h_c / fine.h_c - 1.0,
+    )
+
+
+def _solve(
+    load_per_length,
+    radius,
+    e_prime,
+    entrainment_velocity,
+    sliding_velocity,
+    lubricant,
+    n_nodes,
+    previous,
+    squeeze,
+    roughness,
+    reference_depth,
+    tol,
+    max_iter,
+    method,
+    _grid=None,
+    _warm=None,
+):
+    """One solve on one grid (``_grid``: a given grid (X, K, Kpi) with a warm start
+    ``_warm`` = (P, H0), no spacing check: the coarse grid of the extrapolation)."""
     from vtlib.ehl.lubricant import load_lubricant
 
     w = V.positive("load_per_length", load_per_length, "N/m")
@@ -625,7 +819,10 @@ def solve_line_contact(
 
     # grid: reuse the previous one if its domain still suits the regime
     X = None
-    if (
+    if _grid is not None:
+        X, K, Kpi = _grid
+        P0, H00 = _warm
+    elif (
         previous is not None
         and previous._state is not None
         and method == "newton"
@@ -651,7 +848,7 @@ def solve_line_contact(
         P0 = None
     dx = X[1] - X[0]
     dx_max = required_spacing(h_est)
-    if dx > dx_max:
+    if dx > dx_max and _grid is None:
         raise ValueError(
             f"grid too coarse for the contact: n_nodes = {n_nodes} gives a spacing of "
             f"{dx:.3g} Hertz half-widths over the domain [{X[0]:.3g}, {X[-1]:.3g}]; this "
@@ -678,7 +875,7 @@ def solve_line_contact(
         iters += out[2]
         if out[3]:
             sol = (sysm, out)
-    if sol is None and P0 is not None:
+    if sol is None and P0 is not None and _grid is None:
         # the warm start failed: start afresh on the grid made for this regime
         x_in, x_out = _domain(h_est, squeeze_only)
         X = np.linspace(x_in, x_out, n_nodes)

@@ -37,7 +37,7 @@ def oil_film_stiffness(
     definition="central",
     route="newton",
     eps=1e-3,
-    n_nodes=513,
+    n_nodes="auto",
     result=None,
     **solver_kw,
 ):
@@ -71,8 +71,9 @@ def oil_film_stiffness(
         return -L / d[definition]
     w = V.positive("load_per_length", load_per_length, "N/m")
     base = result or solve_line_contact(w, *args, n_nodes=n_nodes, **solver_kw)
-    rp = solve_line_contact(w * (1 + eps), *args, n_nodes=n_nodes, previous=base, **solver_kw)
-    rm = solve_line_contact(w * (1 - eps), *args, n_nodes=n_nodes, previous=base, **solver_kw)
+    n = base._state["n"]  # both increments on the base solution's grid
+    rp = solve_line_contact(w * (1 + eps), *args, n_nodes=n, previous=base, **solver_kw)
+    rm = solve_line_contact(w * (1 - eps), *args, n_nodes=n, previous=base, **solver_kw)
     if rp._state["X"] is not rm._state["X"]:
         raise RuntimeError("load increment changed the grid; use a smaller eps")
 
