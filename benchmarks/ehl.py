@@ -1,7 +1,9 @@
 """EHL benchmark: solver, cam cycle and fast evaluator timings (issue 4 targets).
 
 Run from the repository root: ``python benchmarks/ehl.py``. Prints:
-median steady solve time at 513 and 1025 nodes, cold and warm; the 720-angle cam cycle of
+median steady solve time at 513 and 1025 nodes, cold and warm, with the grid extrapolation
+(the default) and without it; the grid-convergence check (h_c of the 513- and 1025-node
+solves, at a cam-flank point and at M = 30); the 720-angle cam cycle of
 direct solves; the fast evaluator's time per call and its error against direct solves; the
 ratio against a plain dense-Jacobian Newton solve (full system, cold start) in this process.
 Targets (2 shared cores): warm 513-node solve <= 20 ms, 720-angle cycle <= 15 s,
@@ -47,14 +49,15 @@ def _median_time(f, repeat):
     return statistics.median(ts)
 
 
-def solver_times(n, repeat=5):
-    cold = _median_time(lambda: solve_line_contact(**CASE, n_nodes=n), repeat)
-    base = solve_line_contact(**CASE, n_nodes=n)
+def solver_times(n, repeat=5, extrapolate=True):
+    kw = dict(CASE, n_nodes=n, extrapolate=extrapolate)
+    cold = _median_time(lambda: solve_line_contact(**kw), repeat)
+    base = solve_line_contact(**kw)
     rng = np.random.default_rng(0)
 
     def warm():
-        c = dict(CASE, load_per_length=CASE["load_per_length"] * (1 + 0.02 * rng.uniform(-1, 1)))
-        solve_line_contact(**c, n_nodes=n, previous=base)
+        c = dict(kw, load_per_length=CASE["load_per_length"] * (1 + 0.02 * rng.uniform(-1, 1)))
+        solve_line_contact(**c, previous=base)
 
     plain = _median_time(
         lambda: solve_line_contact(**CASE, n_nodes=n, method="plain"), max(2, repeat // 2)
@@ -62,16 +65,39 @@ def solver_times(n, repeat=5):
     return cold, _median_time(warm, repeat), plain
 
 
+def grid_change(case):
+    """Relative change of h_c from the 513- to the 1025-node solve (both extrapolated), and
+    of one 513-node grid against the 1025-node extrapolated value."""
+    a, b = (solve_line_contact(**case, n_nodes=n) for n in (513, 1025))
+    single = solve_line_contact(**case, n_nodes=513, extrapolate=False)
+    return a.h_c / b.h_c - 1, single.h_c / b.h_c - 1
+
+
+def _m30_case():
+    # M = 30, U = 1e-11, SRR = 10 (p_H 1.05 GPa) with R = 20 mm
+    U, R = 1e-11, 0.02
+    u = U * E_PRIME * R / LUB.eta0
+    w = 30.0 * (2 * U) ** 0.5 * E_PRIME * R
+    return dict(CASE, load_per_length=w, radius=R, entrainment_velocity=u, sliding_velocity=10 * u)
+
+
 def main():
     print("EHL benchmark (OPENBLAS_NUM_THREADS =", os.environ.get("OPENBLAS_NUM_THREADS"), ")")
     for n in (513, 1025):
-        cold, warm, plain = solver_times(n, 7 if n == 513 else 3)
+        for ex in (True, False):
+            cold, warm, plain = solver_times(n, 7 if n == 513 else 3, extrapolate=ex)
+            label = "extrapolated (default)" if ex else "one grid            "
+            print(
+                f"  {n:5d} nodes, {label}: cold {cold * 1e3:7.1f} ms, warm {warm * 1e3:7.1f} ms;"
+                f" plain dense Newton (cold, full system, one grid) {plain * 1e3:7.1f} ms; "
+                f"plain/cold {plain / cold:.2f}, plain/warm {plain / warm:.2f}"
+            )
+    for name, case in (("cam flank (M ~ 3)", CASE), ("M = 30, 1.05 GPa", _m30_case())):
+        d, d1 = grid_change(case)
         print(
-            f"  {n:5d} nodes: cold {cold * 1e3:7.1f} ms, warm {warm * 1e3:7.1f} ms, plain "
-            f"dense Newton (cold, full system) {plain * 1e3:7.1f} ms; plain/cold "
-            f"{plain / cold:.2f}, plain/warm {plain / warm:.2f}"
+            f"  grid convergence, {name}: h_c 513 vs 1025 nodes {d * 100:+.3f} % (one 513-node "
+            f"grid without extrapolation: {d1 * 100:+.2f} %); the test accepts 0.5 %"
         )
-    print("  grid accepted by the convergence test: 513 nodes (h_c within 0.5 % of 1025)")
     prof = cam.load_cam_profile(data_path("cam_profile.csv"))
 
     def force(th):
@@ -83,7 +109,7 @@ def main():
     df = cycle(prof, LUB, force, 2000.0, 0.019, 0.014, E_PRIME)
     tc = time.perf_counter() - t
     print(
-        f"  720-angle cycle at 2000 r/min, direct solves (513 nodes): {tc:.2f} s "
+        f"  720-angle cycle at 2000 r/min, direct solves (auto grid, extrapolated): {tc:.2f} s "
         f"({int((~df['unloaded']).sum())} loaded angles solved)"
     )
     ev = film_evaluator(LUB, E_PRIME)

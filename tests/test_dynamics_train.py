@@ -259,7 +259,7 @@ def test_dry_run_has_no_film(dyn, case):
                 strict=True,
                 reason="with the film at 1500 r/min the peak (near 129 deg) changes by -0.55% "
                 "on halving the step (1069 -> 1063 N), just over 0.5%; the take-up landing "
-                "near 115 deg converges with the implicit squeeze dashpot (905 / 936 / 933 N "
+                "near 115 deg converges with the implicit squeeze dashpot (903 / 935 / 933 N "
                 "at 0.1 / 0.05 / 0.025 deg)",
             ),
         ),

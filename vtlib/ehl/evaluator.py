@@ -23,21 +23,27 @@ with load there, so dh_c_dw > 0 and K_oil = -L/dh_c_dw < 0: a physical result, k
 Domain (default axes): M 0.01-100, U 3e-14-6e-11, SRR 0-200, Hertz pressure up to P_CAP
 (2 GPa). The default case (300-4000 r/min, 0.5x-2x the default viscosity, the rigid
 train's loads up to 2.5x, |u_e| floored at 0.05 m/s) reaches M 0.03-102, U 1.0e-13-3.8e-11,
-SRR 0.3-147, p_H up to 0.9 GPa (M above 100 only at 2.5x the rigid-train load). The header
-of the committed table states the error measured against direct solves at random points
-(fixed seed) inside the domain; for the committed table (40 points, seed 1): h_c median
-0.07 %, worst 1.1 % where p_H <= 1 GPa, worst 1.6 % overall (p_H 1.5 GPa, M 70, SRR 17);
-another sample (60 points, seed 3) gives 1.5 % and 3.9 % (p_H 1.7 GPa, M 62, SRR 51).
-Errors above 1 % occur only where M is above about 30: there the direct solver's own grid
-steps from 513 to 1025 nodes (its h_c moves by up to about 2 % at the step; 513 nodes are
-2-3 % thin there against 4097), which no smooth interpolant follows; at p_H 1.2-2 GPa the
-stencils also reach cells above the cap, continued by extrapolation. The load exponent n is
-within about 0.08 of the Newton system's (median 0.008); K_oil median 1.6 % where |n| >= 0.1.
+SRR 0.3-147, p_H up to 0.9 GPa (M above 100 only at 2.5x the rigid-train load).
+
+The cells are solved by ``solve_line_contact`` with its defaults: the grid follows the
+solved film (``n_nodes="auto"``) and h_c, h_min and their load derivatives are Richardson
+extrapolated to zero spacing (the solver's docstring), so a cell is within about 0.1 % of
+the grid-converged film (one 513-node grid was 1-4 % thin at M 10-100, and its grid step to
+1025 nodes made h_c jump, which no smooth interpolant follows). The header of the committed
+table states the error measured against direct solves at random points (fixed seed) inside
+the domain. For the committed table: h_c median 0.06 %, worst 0.61 % (40 points, seed 1;
+p_H 1.5 GPa, M 70, SRR 17), worst 0.55 % (80 points, seed 7) and 0.38 % (60 points,
+seed 3), i.e. within 1 % everywhere sampled. The load exponent n = -d ln h_c/d ln w is within
+about 0.025 of the direct solve's (median 0.002-0.003); K_oil, whose relative error is n's
+divided by n, has a median error of 0.4-0.6 % and a worst of 5-7 % over the points with
+|n| >= 0.1 (M 1-5 at high SRR, where n is 0.1-0.3 and changes fast with SRR and M, and
+where the direct solver's own n moves by about 0.005 between grids).
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: about 75 CPU seconds of solves, so under 40 s on two idle cores
-(67 s wall were measured with the two cores shared by other jobs; the header records both).
+it runs on two processes: about 140 CPU seconds of solves (1044 cells; 130 need 1025 nodes
+and 13 need 2049, the shear-thinned films at high SRR), so 70 s wall on two idle cores, a
+little over a minute; the header records both.
 
 Outside the table:
 
@@ -610,12 +616,10 @@ def error_statement(err):
         f"SRR = {wa['SRR']:.3g}, p_H = {wa['p_H [Pa]'] / 1e9:.2g} GPa); worst "
         f"{100 * err['h_c max where p_H <= 1 GPa (the default case' + chr(39) + 's reach)']:.2g} "
         f"% over the {err['points with p_H <= 1 GPa']} points with p_H <= 1 GPa, which covers "
-        "what the default case reaches (0.9 GPa). For the default oil, errors above 1 % occur "
-        "only where M is above about 30: there the direct solver's own grid steps from 513 "
-        "to 1025 nodes (nodes_needed), which moves its h_c by up to about 2 % (513 nodes are "
-        "2-3 % thin there against 4097), a step that no smooth interpolant follows; at p_H "
-        "1.2-2 GPa the stencils also reach cells above the 2 GPa cap, continued by "
-        "extrapolation (up to about 4 %). K_oil: median "
+        "what the default case reaches (0.9 GPa). The cells and the direct solves are both "
+        "grid-converged (auto grid, Richardson extrapolation), so this is the interpolation "
+        "error; where the Hertz pressure nears the 2 GPa cap the stencils also reach cells "
+        "above it, continued by extrapolation. K_oil: median "
         f"{100 * err['K_oil median (|n| >= 0.1)']:.2g} %, worst "
         f"{100 * err['K_oil max (|n| >= 0.1)']:.2g} % where |n| >= 0.1; the load exponent n "
         f"within {err['load exponent n max abs error']:.2g} (median "

@@ -725,6 +725,9 @@ def _solve_extrapolated(extrapolate, **kw):
                 kw,
                 n_nodes=grid[0].size,
                 previous=None,
+                # 1e-7 in pressure moves the coarse h_c by ~1e-8 relative, far below its
+                # weight in the extrapolation; it saves an iteration
+                tol=max(kw["tol"], 1e-7),
                 roughness=None,
                 method="newton",
                 _grid=grid,
