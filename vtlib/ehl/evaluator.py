@@ -41,9 +41,9 @@ where the direct solver's own n moves by about 0.005 between grids).
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: about 140 CPU seconds of solves (1044 cells; 130 need 1025 nodes
-and 13 need 2049, the shear-thinned films at high SRR), so 70 s wall on two idle cores, a
-little over a minute; the header records both.
+it runs on two processes: about 110 CPU seconds of solves (1044 cells; 130 need 1025 nodes
+and 13 need 2049, the shear-thinned films at high SRR), so under a minute on two idle cores
+(55 s measured; 73 s when the machine was busier); the header records the build's own.
 
 Outside the table:
 

@@ -255,25 +255,48 @@ class _System:
         b0 = dA_de_0 * deps_dH[1:-1] - lam * c0 * rho[1:-1]
         bp1 = dA_de_p * deps_dH[2:]
         G = self.Kpi
-        J = bm1[:, None] * G[:-2]
-        J += b0[:, None] * G[1:-1]
-        J += bp1[:, None] * G[2:]
-        J[1:] += bm2[1:, None] * G[: m - 1]
         # local dependence on P (Poiseuille coefficients, eps(P_k), q(P_k)), interior columns
-        r = np.arange(m)
-        J[r, r] += (
+        dl = (
             -(epl + epr) / dx**2
             + dA_de_0 * deps_dP[1:-1]
             - lam * c0 * dq_dP[1:-1]
             - prob.sig * drho[1:-1]
         )
         lo = epl / dx**2 + dA_de_m * deps_dP[:-2] - lam * c1 * dq_dP[:-2]
-        J[r[1:], r[1:] - 1] += lo[1:]
         up = epr / dx**2 + dA_de_p * deps_dP[2:]
-        J[r[:-1], r[:-1] + 1] += up[:-1]
         lo2 = -lam * c2 * np.concatenate(([0.0], dq_dP[:-3]))
-        J[r[2:], r[2:] - 2] += lo2[2:]
-        out["J"] = J  # d A / d P at interior nodes
+        # the diagonal without the dense rows (the active-set test and the merit scale)
+        jd = bm1 * np.diagonal(G, 0) + b0 * np.diagonal(G, -1) + bp1 * np.diagonal(G, -2) + dl
+        jd[1:] += bm2[1:] * np.diagonal(G, 1)
+
+        def rows(idx):
+            """Rows ``idx`` of d A / d P (interior nodes x interior columns), built on demand:
+            the Newton matrix needs only the free nodes' rows. bm2[0] = 0 (c2[0] = 0)."""
+            if 2 * idx.size > m:
+                # most rows: the whole matrix from views of G (no gathers), then the rows
+                J = bm1[:, None] * G[:-2]
+                J += b0[:, None] * G[1:-1]
+                J += bp1[:, None] * G[2:]
+                J[1:] += bm2[1:, None] * G[: m - 1]
+                if idx.size < m:
+                    J = J[idx]
+            else:
+                J = bm1[idx, None] * G[idx]
+                J += b0[idx, None] * G[idx + 1]
+                J += bp1[idx, None] * G[idx + 2]
+                J += bm2[idx, None] * G[np.maximum(idx - 1, 0)]
+            k = np.arange(idx.size)
+            J[k, idx] += dl[idx]
+            s1 = idx >= 1
+            J[k[s1], idx[s1] - 1] += lo[idx[s1]]
+            s2 = idx <= m - 2
+            J[k[s2], idx[s2] + 1] += up[idx[s2]]
+            s3 = idx >= 2
+            J[k[s3], idx[s3] - 2] += lo2[idx[s3]]
+            return J
+
+        out["J_rows"] = rows
+        out["J_diag"] = jd
         out["J_H0"] = bm2 + bm1 + b0 + bp1  # d A / d H0
         return out
 
@@ -330,8 +353,7 @@ def _initial_guess(X, h_est):
 
 
 def _diag(ev):
-    J = ev["J"]
-    return np.abs(np.diagonal(J)) + 1e-300
+    return np.abs(ev["J_diag"]) + 1e-300
 
 
 def _merit(A, P, diag, dx):
@@ -349,9 +371,9 @@ def _factor(ev, active, dx, full=False):
     free = np.nonzero(~active)[0]
     act = np.nonzero(active)[0]
     nf = free.size
-    J = ev["J"]
     if full:
-        m = J.shape[0]
+        m = active.size
+        J = ev["J_rows"](np.arange(m))
         mat = np.zeros((m + 1, m + 1))
         mat[:m, :m] = J
         mat[:m, m] = ev["J_H0"]
@@ -366,8 +388,9 @@ def _factor(ev, active, dx, full=False):
             "diag": _diag(ev),
             "full": True,
         }
+    Jf = ev["J_rows"](free)
     mat = np.empty((nf + 1, nf + 1))
-    mat[:nf, :nf] = J[np.ix_(free, free)]
+    mat[:nf, :nf] = Jf[:, free]
     mat[:nf, nf] = ev["J_H0"][free]
     mat[nf, :nf] = dx
     mat[nf, nf] = 0.0
@@ -376,7 +399,7 @@ def _factor(ev, active, dx, full=False):
         "lu": lu,
         "free": free,
         "act": act,
-        "Jfa": J[np.ix_(free, act)],
+        "Jfa": Jf[:, act],
         "active": active,
         "diag": _diag(ev),
     }
@@ -424,7 +447,7 @@ def _newton(sysm, P, H0, tol, max_iter, plain=False):
         it += 1
         active = P[1:-1] < -ev["A"] / fac["diag"] if fac is not None else None
         if fac is None or plain or not np.array_equal(active, fac["active"]):
-            if "J" not in ev:
+            if "J_rows" not in ev:
                 ev = sysm.evaluate(P, H0, jacobian=True)
             diag = _diag(ev)
             active = P[1:-1] < -ev["A"] / diag
