@@ -31,13 +31,22 @@ extrapolated to zero spacing (the solver's docstring), so a cell is within about
 the grid-converged film (one 513-node grid was 1-4 % thin at M 10-100, and its grid step to
 1025 nodes made h_c jump, which no smooth interpolant follows). The header of the committed
 table states the error measured against direct solves at random points (fixed seed) inside
-the domain. For the committed table: h_c median 0.06 %, worst 0.61 % (40 points, seed 1;
-p_H 1.5 GPa, M 70, SRR 17), worst 0.55 % (80 points, seed 7) and 0.38 % (60 points,
-seed 3), i.e. within 1 % everywhere sampled. The load exponent n = -d ln h_c/d ln w is within
-about 0.025 of the direct solve's (median 0.002-0.003); K_oil, whose relative error is n's
-divided by n, has a median error of 0.4-0.6 % and a worst of 5-7 % over the points with
-|n| >= 0.1 (M 1-5 at high SRR, where n is 0.1-0.3 and changes fast with SRR and M, and
-where the direct solver's own n moves by about 0.005 between grids).
+the domain. For the committed table: h_c median 0.03-0.06 %, worst 0.61 % (40 points,
+seed 1; p_H 1.5 GPa, M 70, SRR 17), 0.55 % (80 points, seed 7), 0.38 % (60 points, seed 3)
+and 1.1 % (60 points, seed 5: M 0.55, U 4.9e-11, SRR 116, in the last cells of both the U
+and the SRR axis, where the cubic stencils use the extrapolated padding; the default case
+stays below U 3.8e-11). Over the default 2000 r/min cycle the worst is 0.8 % (notebook 03).
+The load exponent n = -d ln h_c/d ln w is within about 0.02-0.05 of the direct solve's
+(median 0.002-0.003). K_oil's relative error is n's divided by n: over the points with
+|n| >= 0.1 its median is 0.3-0.6 % and its worst 5-13 % (where n is 0.1-0.3, in the
+piezoviscous-rigid transition at M 1-5, n changes by 0.2 within one table cell of M, and in
+the same U-SRR corner). Over the 2000 r/min cycle: median 1.8 %, worst 43 % at the flank
+angles where n is near 0.1 (K_oil 20-100 times the dry stiffness there), within 1 % where
+n >= 0.3; the series stiffness of film and dry contact that the dynamics sees moves by 0.1 %
+at the median, 4.6 % at worst. The direct solver's own n differs by up to 0.02 between its
+Newton derivative and a load increment on 1025 nodes at such points (6 % of K_oil at
+n = 0.3), so a 1 % K_oil target is below what the reference resolves there. A 25-point M
+axis halves the cycle's K_oil errors (worst 20 %, median 1 %) for a 40 % longer build.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
