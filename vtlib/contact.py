@@ -132,9 +132,9 @@ class ContactGeometry:
 
 def e_prime(cam_material, tappet_material) -> float:
     """E' = 2 / [(1 - nu1^2)/E1 + (1 - nu2^2)/E2]  [Pa] (MODEL.md §4)."""
-    c1 = (1.0 - cam_material.nu**2) / cam_material.E
-    c2 = (1.0 - tappet_material.nu**2) / tappet_material.E
-    return 2.0 / (c1 + c2)
+    from vtlib.model import reduced_modulus
+
+    return reduced_modulus(cam_material, tappet_material)
 
 
 def builtin_geometry() -> ContactGeometry:

@@ -165,6 +165,12 @@ class LumpedMass:
     mass: float
 
 
+def reduced_modulus(m1, m2) -> float:
+    """E' = 2 / [(1 - nu1^2)/E1 + (1 - nu2^2)/E2]  [Pa] of two bodies in contact (MODEL.md §4,
+    Hamrock's convention)."""
+    return 2.0 / ((1.0 - m1.nu**2) / m1.E + (1.0 - m2.nu**2) / m2.E)
+
+
 @dataclass(frozen=True)
 class CamTappetGeometry:
     """Cam–tappet geometry, materials and surfaces that the contact and EHL models read.
@@ -200,8 +206,7 @@ class CamTappetGeometry:
     @property
     def e_prime(self) -> float:
         """Reduced modulus E' = 2 / [(1-nu1^2)/E1 + (1-nu2^2)/E2] [Pa] (Hamrock's convention)."""
-        a, b = self.cam_material, self.tappet_material
-        return 2.0 / ((1.0 - a.nu**2) / a.E + (1.0 - b.nu**2) / b.E)
+        return reduced_modulus(self.cam_material, self.tappet_material)
 
 
 @dataclass(frozen=True)
