@@ -50,6 +50,7 @@ import scipy.sparse.linalg as spla
 from scipy.spatial import Delaunay
 
 from vtlib import _validate as val
+from vtlib.model import Material
 from vtlib._paths import data_path
 from vtlib.ehl import reference as _reference
 
@@ -68,27 +69,6 @@ DEFAULT_GROWTH = 0.3
 # --------------------------------------------------------------------------------------------
 # parameters
 # --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Material:
-    """Isotropic elastic material.
-
-    Attributes
-    ----------
-    E : float  [Pa]
-    nu : float  [-]
-    rho : float  [kg/m^3]  (not used by the contact, kept to match the case's materials)
-    """
-
-    E: float
-    nu: float
-    rho: float = 7850.0
-
-    def __post_init__(self):
-        val.positive("E", self.E, "Pa")
-        val.in_range("nu", self.nu, 0.0, 0.4999, "")
-        val.positive("rho", self.rho, "kg/m^3")
 
 
 @dataclass(frozen=True)
@@ -137,6 +117,18 @@ def e_prime(cam_material, tappet_material) -> float:
     return reduced_modulus(cam_material, tappet_material)
 
 
+def _as_material(m) -> Material:
+    """A Material from any object with E [Pa], nu and (optionally) rho [kg/m^3]; the plane
+    strain formulas need 0 <= nu < 0.5."""
+    mat = (
+        m
+        if isinstance(m, Material)
+        else Material(E=float(m.E), nu=float(m.nu), rho=float(getattr(m, "rho", 7850.0)))
+    )
+    val.in_range("nu", mat.nu, 0.0, 0.4999, "")
+    return mat
+
+
 def builtin_geometry() -> ContactGeometry:
     """MODEL.md §8 defaults (reconstruction), used while no case file is available."""
     steel = Material(E=206e9, nu=0.3, rho=7850.0)
@@ -181,10 +173,7 @@ def contact_geometry(train_or_geometry=None) -> ContactGeometry:
     if hasattr(obj, "cam_tappet"):
         obj = obj.cam_tappet
     try:
-        mats = [
-            Material(E=float(m.E), nu=float(m.nu), rho=float(getattr(m, "rho", 7850.0)))
-            for m in (obj.cam_material, obj.tappet_material)
-        ]
+        mats = [_as_material(m) for m in (obj.cam_material, obj.tappet_material)]
         return ContactGeometry(
             base_radius=float(obj.base_radius),
             cam_width=float(obj.cam_width),
@@ -773,10 +762,7 @@ def fe_line_contact(
     g = contact_geometry(geometry)
     if materials is not None:
         try:
-            cam_m, tap_m = (
-                Material(E=float(m.E), nu=float(m.nu), rho=float(getattr(m, "rho", 7850.0)))
-                for m in materials
-            )
+            cam_m, tap_m = (_as_material(m) for m in materials)
             g = _replace(g, cam_material=cam_m, tappet_material=tap_m)
         except (TypeError, ValueError, AttributeError):
             raise ValueError(

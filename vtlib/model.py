@@ -55,16 +55,21 @@ class Material:
 
     Attributes
     ----------
-    name : str
     E : float  [Pa]  Young's modulus
-    nu : float  [-]  Poisson's ratio
-    rho : float  [kg/m^3]  density
+    nu : float  [-]  Poisson's ratio (-1 < nu < 0.5)
+    rho : float  [kg/m^3]  density (default steel's; the contact models do not use it)
+    name : str  the train file's key, "" when made in code
     """
 
-    name: str
     E: float
     nu: float
-    rho: float
+    rho: float = 7850.0
+    name: str = ""
+
+    def __post_init__(self):
+        _validate.positive("E", self.E, "Pa")
+        _validate.in_range("nu", self.nu, -1.0, 0.5, "-")
+        _validate.positive("rho", self.rho, "kg/m^3")
 
     @property
     def G(self) -> float:
