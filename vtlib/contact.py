@@ -50,9 +50,9 @@ import scipy.sparse.linalg as spla
 from scipy.spatial import Delaunay
 
 from vtlib import _validate as val
-from vtlib.model import Material
 from vtlib._paths import data_path
 from vtlib.ehl import reference as _reference
+from vtlib.model import Material
 
 TABLE_FILE = "dry_contact_stiffness.csv"
 
