@@ -337,8 +337,14 @@ def nodes_needed(load_per_length, radius, e_prime, entrainment_velocity, lubrica
     M, L = moes_groups(load_per_length, radius, e_prime, entrainment_velocity, lubricant)
     h = _moes_hc_hertzian(M, L)
     x_in, x_out = _domain(h, False)
-    n = 513
-    while (x_out - x_in) / (n - 1) > required_spacing(h):
+    return _doubled_nodes(x_out - x_in, required_spacing(h))
+
+
+def _doubled_nodes(span, dx_max, n_max=None):
+    """Smallest 2^k + 1 >= 513 nodes (at most ``n_max``) whose spacing over ``span`` is
+    at most ``dx_max`` (both in Hertz half-widths)."""
+    n = MIN_AUTO_NODES
+    while span / (n - 1) > dx_max and (n_max is None or n < n_max):
         n = 2 * n - 1
     return n
 
@@ -681,7 +687,8 @@ def solve_line_contact(
     V.positive("e_prime", e_prime, "Pa")
     ue = V.finite("entrainment_velocity", entrainment_velocity, "m/s")
     lub = _default_lubricant(lubricant)
-    n = MIN_AUTO_NODES if ue == 0.0 else nodes_needed(load_per_length, radius, e_prime, ue, lub)
+    n0 = MIN_AUTO_NODES if ue == 0.0 else nodes_needed(load_per_length, radius, e_prime, ue, lub)
+    n = n0
     st = previous._state if previous is not None else None
     if st is not None and st.get("refined") and st["n"] > n:
         n = st["n"]  # the previous solve needed a finer grid for its film: start there
@@ -692,9 +699,7 @@ def solve_line_contact(
         if need <= n or n >= MAX_AUTO_NODES:
             break
         n = 2 * n - 1
-    res._state["refined"] = n > (
-        MIN_AUTO_NODES if ue == 0.0 else nodes_needed(load_per_length, radius, e_prime, ue, lub)
-    )
+    res._state["refined"] = n > n0
     return res
 
 
@@ -711,10 +716,7 @@ def _film_nodes(res):
     b = res.hertz_half_width
     hc = res.h_c * res.radius / b**2
     span = (res.x[-1] - res.x[0]) / b
-    n = MIN_AUTO_NODES
-    while span / (n - 1) > math.sqrt(2.0 * hc) / FILM_NODES_PER_SQRT_2H and n < MAX_AUTO_NODES:
-        n = 2 * n - 1
-    return n
+    return _doubled_nodes(span, math.sqrt(2.0 * hc) / FILM_NODES_PER_SQRT_2H, MAX_AUTO_NODES)
 
 
 def _solve_extrapolated(extrapolate, **kw):
@@ -737,10 +739,11 @@ def _solve_extrapolated(extrapolate, **kw):
         Kc = kernel_matrix(Xc.size, Xc[1] - Xc[0])
         grid = (Xc, Kc, -Kc[:, 1:-1] / math.pi)
     st["coarse"] = grid
-    Pc = st["P"][::2] if X.size % 2 else np.interp(grid[0], X, st["P"])
+    fP = st["P"][::2] if X.size % 2 else np.interp(grid[0], X, st["P"])
+    Pc = fP
     H0c = st["H0"]
     if delta is not None:
-        Pc = np.maximum(Pc + delta[0], 0.0)
+        Pc = np.maximum(fP + delta[0], 0.0)
         H0c = H0c + delta[1]
     try:
         coarse = _solve(
@@ -760,7 +763,6 @@ def _solve_extrapolated(extrapolate, **kw):
     except EHLConvergenceError:
         return fine
     cs = coarse._state
-    fP = st["P"][::2] if X.size % 2 else np.interp(grid[0], X, st["P"])
     st["coarse_delta"] = (cs["P"] - fP, cs["H0"] - st["H0"])
 
     def rich(a, b):
@@ -811,14 +813,12 @@ def _solve(
 ):
     """One solve on one grid (``_grid``: a given grid (X, K, Kpi) with a warm start
     ``_warm`` = (P, H0), no spacing check: the coarse grid of the extrapolation)."""
-    from vtlib.ehl.lubricant import load_lubricant
-
     w = V.positive("load_per_length", load_per_length, "N/m")
     R = V.positive("radius", radius, "m")
     ep = V.positive("e_prime", e_prime, "Pa")
     ue = V.finite("entrainment_velocity", entrainment_velocity, "m/s")
     us = V.finite("sliding_velocity", sliding_velocity, "m/s")
-    lub = load_lubricant() if lubricant is None else lubricant
+    lub = _default_lubricant(lubricant)
     if not isinstance(lub, Lubricant):
         raise ValueError(f"lubricant must be a vtlib.ehl.Lubricant, got {type(lub).__name__}")
     if squeeze is not None:
