@@ -88,6 +88,10 @@ TABLE_FILE = "ehl_film_table.npz"
 
 # table axes (defaults): ln M, ln U, ln(1 + SRR)
 M_RANGE = (0.01, 100.0, 17)
+# the cells of the M axis between these two nodes are divided into this many: the
+# piezoviscous-rigid transition (M about 0.6-5), where the load exponent n runs from about
+# 0.5 through negative values and back to the elastic 0.1-0.2 within one cell of M_RANGE
+M_REFINE = (10**-0.25, 10**0.75, 4)
 U_RANGE = (3e-14, 6e-11, 7)
 SRR_RANGE = (0.0, 200.0, 9)
 # cells whose Hertz pressure exceeds this are not solved (the default case reaches 0.9 GPa):
@@ -181,13 +185,21 @@ class FilmEvaluator:
         self.e_prime = float(header["e_prime"])
         self.entrainment_floor = V.positive("entrainment_floor", entrainment_floor, "m/s")
         ax = header["axes"]
-        self._x0 = [math.log(ax["M"][0]), math.log(ax["U"][0]), 0.0]
-        self._n = [ax["M"][2], ax["U"][2], ax["SRR"][2]]
+        lnm = np.log(m_nodes(ax))
+        self._x0 = [float(lnm[0]), math.log(ax["U"][0]), 0.0]
+        self._n = [lnm.size, ax["U"][2], ax["SRR"][2]]
         self._dx = [
-            (math.log(ax["M"][1]) - self._x0[0]) / (self._n[0] - 1),
+            (math.log(ax["M"][1]) - self._x0[0]) / (ax["M"][2] - 1),
             (math.log(ax["U"][1]) - self._x0[1]) / (self._n[1] - 1),
             math.log1p(ax["SRR"][1]) / (self._n[2] - 1),
         ]
+        # the M coordinate has up to three uniform segments: coarse, refined, coarse
+        ref = ax.get("M refine")
+        k = 1 if ref is None else int(ref[2])
+        ia = lnm.size - 1 if ref is None else int(np.argmin(np.abs(lnm - math.log(ref[0]))))
+        ib = lnm.size - 1 if ref is None else int(np.argmin(np.abs(lnm - math.log(ref[1]))))
+        self._m_seg = (float(lnm[ia]), float(lnm[ib]), ia, ib, self._dx[0] / k)
+        self._m_width = np.diff(lnm).tolist()
         t = np.asarray(table, dtype=float)
         if t.shape != (len(FIELDS), *self._n) or min(self._n) < 3:
             raise ValueError(
@@ -201,15 +213,15 @@ class FilmEvaluator:
         self._s0 = self._n[1] * self._n[2]
         lub = self.lubricant
         self._G = lub.alpha * self.e_prime
-        # slope of g along the M coordinate at the nodes, from the stored load exponent:
+        # slope of g along ln M at the nodes, from the stored load exponent:
         # d ln h_c/d ln M = -n, so dg/d ln M = -n - d ln H_Moes/d ln M
         dln_moes = np.empty(self._n[:2])
         for i in range(self._n[0]):
-            M = math.exp(self._x0[0] + i * self._dx[0])
+            M = math.exp(lnm[i])
             for j in range(self._n[1]):
                 L = self._G * (2.0 * math.exp(self._x0[1] + j * self._dx[1])) ** 0.25
                 dln_moes[i, j] = _dln_moes(M, L)
-        slope = self._dx[0] * (-t[1] - dln_moes[:, :, None])
+        slope = -t[1] - dln_moes[:, :, None]
         g = _pad(t[0], axes=(1, 2))
         self._g = g.ravel().tolist()
         self._sg = _pad(slope, axes=(1, 2)).ravel().tolist()
@@ -265,9 +277,10 @@ class FilmEvaluator:
         return out
 
     def _cubic_g(self, idx, frac):
-        """g and dg/d(table coordinate along M): cubic Hermite along M with the nodal slopes
-        from the Newton system's load exponent, Catmull-Rom along U and SRR (padded)."""
+        """g and dg/d ln M: cubic Hermite along M with the nodal slopes from the Newton
+        system's load exponent, Catmull-Rom along U and SRR (padded)."""
         t = frac[0]
+        width = self._m_width[idx[0]]
         t2 = t * t
         t3 = t2 * t
         h = (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + t, -2.0 * t3 + 3.0 * t2, t3 - t2)
@@ -286,9 +299,11 @@ class FilmEvaluator:
                 sv += b[q] * (w0 * sg[k] + w1 * sg[k + 1] + w2 * sg[k + 2] + w3 * sg[k + 3])
             gs.append((gv, sv))
         (g0, s0), (g1, s1) = gs
+        s0 *= width
+        s1 *= width
         val = h[0] * g0 + h[1] * s0 + h[2] * g1 + h[3] * s1
         der = dh[0] * g0 + dh[1] * s0 + dh[2] * g1 + dh[3] * s1
-        return val, der
+        return val, der / width
 
     def evaluate(self, load_per_length, radius, entrainment_velocity, sliding_velocity=0.0):
         """Film state for scalars (SI): w [N/m], R [m], u_e [m/s], u_s [m/s].
@@ -314,7 +329,14 @@ class FilmEvaluator:
         M = wp / math.sqrt(2.0 * U)
         L = self._G * (2.0 * U) ** 0.25
         srr = us / u
-        cm = (math.log(M) - self._x0[0]) / self._dx[0]
+        lm = math.log(M)
+        ca, cb, ia, ib, dfine = self._m_seg
+        if lm <= ca:
+            cm = (lm - self._x0[0]) / self._dx[0]
+        elif lm <= cb:
+            cm = ia + (lm - ca) / dfine
+        else:
+            cm = ib + (lm - cb) / self._dx[0]
         rigid = cm < 0.0
         M_eval = M
         if rigid:
@@ -339,7 +361,7 @@ class FilmEvaluator:
             hc *= M_eval / M
             n_c = 1.0
         else:
-            n_c = -(dlnH + (0.0 if out[0] else dg / self._dx[0]))
+            n_c = -(dlnH + (0.0 if out[0] else dg))
         return FilmState(
             h_c=hc,
             dh_c_dw=-n_c * hc / w,
@@ -398,6 +420,27 @@ def _lub_from_dict(d):
 def _hertz_pressure(M, U, ep):
     """p_H = E' sqrt(W'/(2 pi)) with W' = M sqrt(2 U)."""
     return ep * math.sqrt(M * math.sqrt(2.0 * U) / (2.0 * math.pi))
+
+
+def m_nodes(ax):
+    """The M nodes of table axes ``ax`` (the header's "axes"): uniform in ln M, with the
+    cells between the two nodes of ``ax["M refine"]`` (if given) divided into its count."""
+    lo, hi, n = ax["M"]
+    c = np.linspace(math.log(lo), math.log(hi), int(n))
+    ref = ax.get("M refine")
+    if ref is None:
+        return np.exp(c)
+    ia, ib = (int(np.argmin(np.abs(c - math.log(v)))) for v in ref[:2])
+    k = int(ref[2])
+    if not (0 <= ia < ib < c.size and k >= 1) or not all(
+        math.isclose(math.exp(c[i]), v, rel_tol=1e-6) for i, v in ((ia, ref[0]), (ib, ref[1]))
+    ):
+        raise ValueError(
+            f"M refine {ref} must name two nodes of the M axis {ax['M']} (ascending) and a "
+            "count >= 1"
+        )
+    mid = np.linspace(c[ia], c[ib], (ib - ia) * k + 1)
+    return np.exp(np.concatenate([c[:ia], mid, c[ib + 1 :]]))
 
 
 def _solve_point(M, U, srr, lub, ep, R=0.02, n_nodes=TABLE_NODES, previous=None):
@@ -474,6 +517,7 @@ def build_table(
     lubricant,
     e_prime,
     m_range=M_RANGE,
+    m_refine=M_REFINE,
     u_range=U_RANGE,
     srr_range=SRR_RANGE,
     n_nodes=TABLE_NODES,
@@ -484,7 +528,8 @@ def build_table(
     per task on ``workers`` processes (1: in this process). Returns (table, header)."""
     ep = V.positive("e_prime", e_prime, "Pa")
     lub = lubricant
-    Ms = np.exp(np.linspace(math.log(m_range[0]), math.log(m_range[1]), m_range[2]))
+    m_ax = {"M": list(m_range), "M refine": None if m_refine is None else list(m_refine)}
+    Ms = m_nodes(m_ax)
     Us = np.exp(np.linspace(math.log(u_range[0]), math.log(u_range[1]), u_range[2]))
     Ss = np.expm1(np.linspace(0.0, math.log1p(srr_range[1]), srr_range[2]))
     table = np.empty((len(FIELDS), Ms.size, Us.size, Ss.size))
@@ -526,9 +571,11 @@ def build_table(
         "interpolation": INTERPOLATION,
         "axes": {
             "M": [m_range[0], m_range[1], m_range[2]],
+            "M refine": m_ax["M refine"],
             "U": [u_range[0], u_range[1], u_range[2]],
             "SRR": [srr_range[0], srr_range[1], srr_range[2]],
-            "spacing": "uniform in ln M, ln U (mean speed), ln(1 + SRR)",
+            "spacing": "uniform in ln M (the cells between the two M refine nodes divided "
+            "into its count), ln U (mean speed), ln(1 + SRR)",
             "Hertz pressure cap [Pa]": P_CAP,
         },
         "n_nodes": n_nodes,

@@ -46,10 +46,14 @@ NODES_PER_SQRT_2H = 15.0
 # about 0.5 % of the fine-grid limit down to sqrt(2 H_c)/dX = 7, measured at M = 56, SRR = 115)
 FILM_NODES_PER_SQRT_2H = 8.0
 MIN_AUTO_NODES = 513
-# Hertzian film (Moes's estimate) below which the elastic length sets the grid
-# (required_spacing's second branch): there the grid error of h_c is large and second order
-# in the spacing, and the load derivatives are extrapolated with the film
-ELASTIC_H = 1.125
+# Hertzian film (Moes's estimate) below which the load derivatives are extrapolated with the
+# film: from the elastic regime up through the piezoviscous-rigid transition their grid error
+# is second order (at M 1-2 one 513-node grid leaves the load exponent n 0.005-0.02 high;
+# extrapolated, within about 0.004 of the grid-converged value, measured against fits of
+# 1025- and 2049-node films over +-4 % of the load). In thicker films the pinned cavitation
+# node dominates: n jumps by about 0.01 each time the boundary crosses a node, more on the
+# every-other-node grid, and extrapolation would amplify it
+DERIVATIVE_EXTRAPOLATION_H = 3.0
 MAX_AUTO_NODES = 2049
 
 
@@ -295,7 +299,17 @@ class _System:
             J[k[s3], idx[s3] - 2] += lo2[idx[s3]]
             return J
 
+        def matvec(v):
+            """d A / d P times v (v over the interior nodes) without forming the matrix."""
+            Gv = G @ v
+            y = bm1 * Gv[:-2] + b0 * Gv[1:-1] + bp1 * Gv[2:] + dl * v
+            y[1:] += bm2[1:] * Gv[: m - 1] + lo[1:] * v[:-1]
+            y[:-1] += up[:-1] * v[1:]
+            y[2:] += lo2[2:] * v[:-2]
+            return y
+
         out["J_rows"] = rows
+        out["J_matvec"] = matvec
         out["J_diag"] = jd
         out["J_H0"] = bm2 + bm1 + b0 + bp1  # d A / d H0
         return out
@@ -347,6 +361,18 @@ def _doubled_nodes(span, dx_max, n_max=None):
     while span / (n - 1) > dx_max and (n_max is None or n < n_max):
         n = 2 * n - 1
     return n
+
+
+def _matched_h0(st, X, Kpi, P, h_est):
+    """H0 for pressure P on grid X that gives the previous solve's (state ``st``) smallest
+    film over the pressurised zone, scaled by the change of Moes's estimate: a shear-thinned
+    film can be far thinner than the estimate, so a shift by the estimate's change could
+    make it negative."""
+    zone_prev = st["P"] > 0.05 * np.max(st["P"])
+    h_prev = st["H0"] + 0.5 * st["X"] ** 2 + st["Kpi"] @ st["P"][1:-1]
+    zone = P > 0.05 * np.max(P)
+    h_new = 0.5 * X**2 + Kpi @ P[1:-1]
+    return float(np.min(h_prev[zone_prev])) * h_est / st["h_est"] - float(np.min(h_new[zone]))
 
 
 def _initial_guess(X, h_est):
@@ -515,7 +541,13 @@ def _newton(sysm, P, H0, tol, max_iter, plain=False):
     P = np.maximum(P, 0.0)
     if fac is None or drift > 1e-6 or fac.get("full"):
         ev = sysm.evaluate(P, H0, jacobian=True)
-        fac = _factor(ev, P[1:-1] < -ev["A"] / _diag(ev), dx)
+        active = P[1:-1] < -ev["A"] / _diag(ev)
+        if fac is not None and not fac.get("full") and np.array_equal(active, fac["active"]):
+            # the chord factorisation, with the Jacobian at the solution for its products:
+            # the load derivative iterates on it (refinement) instead of a new LU
+            fac = dict(fac, exact=ev)
+        else:
+            fac = _factor(ev, active, dx)
     return P, H0, it, True, m0, fac
 
 
@@ -532,10 +564,38 @@ def _derivative_wrt_load(sysm, P, H0, w, args, fac):
     dA_dw = (out[0] - out[1]) / (2 * dw)
     free = fac["free"]
     rhs = np.append(-dA_dw[free], 0.0)  # the load equation has no explicit w dependence
-    sol = sla.lu_solve(fac["lu"], rhs, check_finite=False)
+    sol = _solve_at_solution(sysm, fac, rhs, P, H0)
     dP = np.zeros(sysm.n)
     dP[1:-1][free] = sol[:-1]
     return dP, float(sol[-1])
+
+
+def _solve_at_solution(sysm, fac, rhs, P, H0):
+    """Solve the Newton system at the solution for ``rhs`` (free nodes, then the load row).
+
+    With a chord factorisation from near the solution (``fac["exact"]`` holds the Jacobian
+    at the solution), iterative refinement on the exact products converges to the exact
+    system's answer (relative residual 1e-10; round-off leaves about 5e-12); it falls back to
+    a new factorisation if it does not within 12 sweeps."""
+    lu = fac["lu"]
+    sol = sla.lu_solve(lu, rhs, check_finite=False)
+    ev = fac.get("exact")
+    if ev is None:
+        return sol
+    free = fac["free"]
+    m = sysm.n - 2
+    scale = float(np.max(np.abs(rhs))) + 1e-300
+    for _ in range(12):
+        v = np.zeros(m)
+        v[free] = sol[:-1]
+        r = rhs - np.append(
+            ev["J_matvec"](v)[free] + ev["J_H0"][free] * sol[-1], sysm.dx * np.sum(sol[:-1])
+        )
+        if float(np.max(np.abs(r))) <= 1e-10 * scale:
+            return sol
+        sol = sol + sla.lu_solve(lu, r, check_finite=False)
+    exact = _factor(ev, fac["active"], sysm.dx)
+    return sla.lu_solve(exact["lu"], rhs, check_finite=False)
 
 
 def _interp_center(X, H):
@@ -630,8 +690,9 @@ def solve_line_contact(
         constant that grows with M (one grid of ``n_nodes`` leaves h_c 0.1-0.5 % thin at
         M <= 3 and 1-4 % thin at M = 10-100); a second solve on every other node (warm
         started from this one, about a quarter of its cost) gives
-        h = (4 h_fine - h_coarse) / 3 for h_c and h_min, for their load derivatives where the
-        elastic length sets the grid (Moes's Hertzian film below ``ELASTIC_H``; in thicker
+        h = (4 h_fine - h_coarse) / 3 for h_c and h_min, for their load derivatives where
+        their grid error is second order (Moes's Hertzian film below
+        ``DERIVATIVE_EXTRAPOLATION_H``, through the piezoviscous-rigid transition; in thicker
         films the fine grid's load exponent is kept), and the
         lambda ratio from that h_min. x, p, h, p_max, traction and the approach are those of
         the ``n_nodes`` grid. ``grid_correction`` records the change of h_c. Not applied with
@@ -692,13 +753,14 @@ def solve_line_contact(
     st = previous._state if previous is not None else None
     if st is not None and st.get("refined") and st["n"] > n:
         n = st["n"]  # the previous solve needed a finer grid for its film: start there
+    warm = previous  # on another grid, its pressure is interpolated onto the new one
     while True:
-        warm = previous if st is not None and st["n"] == n else None
         res = _solve_extrapolated(extrapolate, **dict(kw, lubricant=lub, n_nodes=n, previous=warm))
         need = _film_nodes(res)
         if need <= n or n >= MAX_AUTO_NODES:
             break
         n = 2 * n - 1
+        warm = res
     res._state["refined"] = n > n0
     return res
 
@@ -772,7 +834,10 @@ def _solve_extrapolated(extrapolate, **kw):
     h_min = rich(fine.h_min, coarse.h_min)
     if not (h_c > 0.0 and h_min > 0.0):
         return fine
-    if math.isfinite(fine.moes_M) and _moes_hc_hertzian(fine.moes_M, fine.moes_L) < ELASTIC_H:
+    if (
+        math.isfinite(fine.moes_M)
+        and _moes_hc_hertzian(fine.moes_M, fine.moes_L) < DERIVATIVE_EXTRAPOLATION_H
+    ):
         dh_c_dw = rich(fine.dh_c_dw, coarse.dh_c_dw)
         dh_min_dw = rich(fine.dh_min_dw, coarse.dh_min_dw)
     else:
@@ -845,9 +910,10 @@ def _solve(
 
     # grid: reuse the previous one if its domain still suits the regime
     X = None
+    warm_starts = []  # (P, H0) to try in turn before a cold start
     if _grid is not None:
         X, K, Kpi = _grid
-        P0, H00 = _warm
+        warm_starts.append(_warm)
     elif (
         previous is not None
         and previous._state is not None
@@ -863,15 +929,37 @@ def _solve(
             and st["X"][1] - st["X"][0] <= required_spacing(h_est)
         ):
             X, K, Kpi = st["X"], st["K"], st["Kpi"]
-            P0, H00 = st["P"].copy(), st["H0"]
-            # the previous film scaled by the change of the estimate (H0 absorbs offsets)
-            H00 = H00 + (h_est - st["h_est"])
+            P0 = st["P"]
+            if st.get("kinematics") == (R, ep, ue, us, squeeze, lub) and "dP_dw" in st:
+                # only the load changed: the tangent of the previous solution predicts this one
+                dw = w - st["w"]
+                warm_starts.append(
+                    (np.maximum(P0 + st["dP_dw"] * dw, 0.0), st["H0"] + st["dH0_dw"] * dw)
+                )
+            else:
+                # the previous film shifted by the change of the estimate
+                warm_starts.append((P0.copy(), st["H0"] + (h_est - st["h_est"])))
+            warm_starts.append((P0.copy(), _matched_h0(st, X, Kpi, P0, h_est)))
     if X is None:
         x_in, x_out = _domain(h_est, squeeze_only)
         X = np.linspace(x_in, x_out, n_nodes)
         K = kernel_matrix(n_nodes, X[1] - X[0])
         Kpi = -K[:, 1:-1] / math.pi
-        P0 = None
+        if (
+            previous is not None
+            and previous._state is not None
+            and method == "newton"
+            and previous._state["squeeze_only"] == squeeze_only
+        ):
+            # a new grid for this regime: the previous pressure (Hertz-scaled) interpolated
+            # onto it, rescaled to carry the load, as the starting point
+            st = previous._state
+            P0 = np.interp(X, st["X"], st["P"], left=0.0, right=0.0)
+            P0[0] = P0[-1] = 0.0
+            carried = (X[1] - X[0]) * float(np.sum(P0))
+            if carried > 0.0:
+                P0 *= 0.5 * math.pi / carried
+                warm_starts.append((P0, _matched_h0(st, X, Kpi, P0, h_est)))
     dx = X[1] - X[0]
     dx_max = required_spacing(h_est)
     if dx > dx_max and _grid is None:
@@ -896,12 +984,13 @@ def _solve(
         zone = P > 0.05 * np.max(P)
         return h_est - float(np.min(Hs[zone])) if np.any(zone) else h_est
 
-    if P0 is not None:
+    for P0, H00 in warm_starts:
         sysm, out = attempt(P0, H00, t_full)
         iters += out[2]
         if out[3]:
             sol = (sysm, out)
-    if sol is None and P0 is not None and _grid is None:
+            break
+    if sol is None and warm_starts and _grid is None:
         # the warm start failed: start afresh on the grid made for this regime
         x_in, x_out = _domain(h_est, squeeze_only)
         X = np.linspace(x_in, x_out, n_nodes)
@@ -995,7 +1084,11 @@ def _solve(
         "n": n_nodes,
         "h_est": h_est,
         "squeeze_only": squeeze_only,
+        "w": w,
+        "kinematics": (R, ep, ue, us, squeeze, lub),
     }
+    if fac is not None:
+        state["dP_dw"], state["dH0_dw"] = dP, dH0
     return EHLResult(
         x=x,
         p=p,
