@@ -74,6 +74,31 @@ def test_evaluator_derivative_is_that_of_its_own_film(ev):
         assert abs(fd - s.dh_c_dw) * w / s.h_c < 1e-5
 
 
+def test_refined_m_axis_nodes_and_bad_refinement():
+    from vtlib.ehl.evaluator import m_nodes
+
+    m = m_nodes({"M": [0.01, 100.0, 17], "M refine": [10**-0.25, 10**0.75, 4]})
+    assert m.size == 17 + 3 * 4  # the four cells between the two nodes become sixteen
+    d = np.diff(np.log(m))
+    coarse = math.log(1e4) / 16
+    assert np.allclose(np.sort(d)[:16], coarse / 4) and np.allclose(np.sort(d)[16:], coarse)
+    with pytest.raises(ValueError, match="M refine"):
+        m_nodes({"M": [0.01, 100.0, 17], "M refine": [0.7, 5.0, 4]})
+
+
+def test_evaluator_is_smooth_across_the_refined_segment_ends(ev):
+    # h_c and its load derivative are continuous where the M spacing changes (C1 Hermite)
+    ax = ev.header["axes"]
+    lub, ep = ev.lubricant, ev.e_prime
+    R, U, srr = 0.02, 2e-12, 3.0
+    u = U * ep * R / lub.eta0
+    for m_edge in ax["M refine"][:2]:
+        w = m_edge * math.sqrt(2 * U) * ep * R
+        lo, hi = (ev.evaluate(w * (1 + s), R, u, srr * u) for s in (-1e-9, 1e-9))
+        assert hi.h_c == pytest.approx(lo.h_c, rel=1e-8)
+        assert hi.dh_c_dw == pytest.approx(lo.dh_c_dw, rel=1e-6)
+
+
 def test_evaluator_rigid_isoviscous_continuation(ev):
     # below the table's load range h ~ 1/w exactly, K_oil = w L/h
     s1 = ev.evaluate(1.0, 0.05, 10.0, 0.0)

@@ -118,6 +118,25 @@ def test_grid_error_is_second_order_and_extrapolation_removes_it():
     assert abs(n[0] - n[1]) < 0.01
 
 
+def test_load_exponent_through_the_piezoviscous_rigid_transition():
+    # M = 1.6, L = 7 (U 3e-12): h_c rises with load (n < 0). A single 513-node grid leaves n
+    # 0.02 high there; the default (513 + 257 nodes, extrapolated) lands within 0.003 of the
+    # 1025 + 513 pair, and both are negative
+    lub = ehl.load_lubricant()
+    w, r, u, us = _dimensionless_point(1.6, 3e-12, 0.3, lub)
+    args = (w, r, E_PRIME, u, us, lub)
+
+    def n_of(res):
+        return -res.dh_c_dw * w / res.h_c
+
+    default = n_of(ehl.solve_line_contact(*args))
+    finer = n_of(ehl.solve_line_contact(*args, n_nodes=1025))
+    single = n_of(ehl.solve_line_contact(*args, n_nodes=513, extrapolate=False))
+    assert default < -0.1 and finer < -0.1
+    assert abs(default - finer) < 3e-3
+    assert single - finer > 0.01
+
+
 def test_auto_grid_follows_a_shear_thinned_film():
     # SRR 50 at M = 56: Eyring thinning leaves h_c ~ 1/6 of the Newtonian estimate, too thin
     # for the 513 nodes that estimate asks for
@@ -167,6 +186,26 @@ def test_warm_start_gives_the_same_answer_in_fewer_iterations():
     # the warm start keeps the previous grid: equal within the discretisation error (0.1 %)
     assert warm.h_c == pytest.approx(cold.h_c, rel=1e-3)
     assert warm.iterations < cold.iterations
+
+
+def test_warm_start_on_a_new_grid_and_after_a_load_change():
+    lub = ehl.load_lubricant()
+    # a load 4 times larger needs another domain: the previous pressure is interpolated onto
+    # the new grid, which is the cold solve's grid, so the answers agree to the solver's
+    # tolerance
+    a = ehl.solve_line_contact(2e4, 0.02, E_PRIME, 3.0, 4.0, lub)
+    cold = ehl.solve_line_contact(8e4, 0.02, E_PRIME, 3.0, 4.0, lub)
+    warm = ehl.solve_line_contact(8e4, 0.02, E_PRIME, 3.0, 4.0, lub, previous=a)
+    assert warm.x[0] == cold.x[0] and warm.x.size == cold.x.size
+    assert warm.h_c == pytest.approx(cold.h_c, rel=1e-6)
+    assert warm.dh_c_dw == pytest.approx(cold.dh_c_dw, rel=1e-5)
+    # only the load changed (2 %): the previous solution's tangent predicts the new one
+    b = ehl.solve_line_contact(8.16e4, 0.02, E_PRIME, 3.0, 4.0, lub, previous=cold)
+    b_cold = ehl.solve_line_contact(8.16e4, 0.02, E_PRIME, 3.0, 4.0, lub)
+    # the kept grid differs slightly from the cold solve's: equal within 0.1 %
+    assert b.h_c == pytest.approx(b_cold.h_c, rel=1e-3)
+    assert b.dh_c_dw == pytest.approx(b_cold.dh_c_dw, rel=1e-2)
+    assert 2 * b.iterations <= b_cold.iterations
 
 
 def test_squeeze_film_carries_load_without_entrainment():

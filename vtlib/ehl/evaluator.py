@@ -4,7 +4,11 @@ For one oil (eta0, alpha, Roelands/Barus, density model, tau0) and one reduced m
 the line-contact solution depends on three dimensionless numbers: Moes's load number
 M = W' U_sum^(-1/2), the speed number U = eta0 |u_e|/(E' R) (mean speed) and the
 slide-to-roll ratio SRR = |u_s|/|u_e| (the Eyring parameter eta0 u_s R/(tau0 b^2) follows
-from them and the oil). The table holds, on a regular grid of (ln M, ln U, ln(1 + SRR)):
+from them and the oil). The table holds, on a grid of (ln M, ln U, ln(1 + SRR)) that is
+uniform in ln U and ln(1 + SRR) and in ln M, except that the M cells over the
+piezoviscous-rigid transition (M 0.56-5.6, ``M_REFINE``) are divided into four (there the load
+exponent runs from about 0.6 through negative values and back to the elastic 0.1-0.2 within
+one coarse cell):
 
 - g = ln(h_c / h_c,Moes) (Moes's formula with this oil's L divides out most of the variation),
 - n = -d ln h_c / d ln w from the converged Newton system (kept for checks),
@@ -28,31 +32,31 @@ SRR 0.3-147, p_H up to 0.9 GPa (M above 100 only at 2.5x the rigid-train load).
 The cells are solved by ``solve_line_contact`` with its defaults: the grid follows the
 solved film (``n_nodes="auto"``) and h_c, h_min and their load derivatives are Richardson
 extrapolated to zero spacing (the solver's docstring), so a cell is within about 0.1 % of
-the grid-converged film (one 513-node grid was 1-4 % thin at M 10-100, and its grid step to
-1025 nodes made h_c jump, which no smooth interpolant follows). The header of the committed
-table states the error measured against direct solves at random points (fixed seed) inside
-the domain. For the committed table: h_c median 0.03-0.06 %, worst 0.61 % (40 points,
-seed 1; p_H 1.5 GPa, M 70, SRR 17), 0.55 % (80 points, seed 7), 0.38 % (60 points, seed 3)
-and 1.1 % (60 points, seed 5: M 0.55, U 4.9e-11, SRR 116, in the last cells of both the U
-and the SRR axis, where the cubic stencils use the extrapolated padding; the default case
-stays below U 3.8e-11). Over the default 2000 r/min cycle the worst is 0.8 % (notebook 03).
-The load exponent n = -d ln h_c/d ln w is within about 0.02-0.05 of the direct solve's
-(median 0.002-0.003). K_oil's relative error is n's divided by n: over the points with
-|n| >= 0.1 its median is 0.3-0.6 % and its worst 5-13 % (where n is 0.1-0.3, in the
-piezoviscous-rigid transition at M 1-5, n changes by 0.2 within one table cell of M, and in
-the same U-SRR corner). Over the 2000 r/min cycle: median 1.8 %, worst 43 % at the flank
-angles where n is near 0.1 (K_oil 20-100 times the dry stiffness there), within 1 % where
-n >= 0.3; the series stiffness of film and dry contact that the dynamics sees moves by 0.1 %
-at the median, 4.6 % at worst. The direct solver's own n differs by up to 0.02 between its
-Newton derivative and a load increment on 1025 nodes at such points (6 % of K_oil at
-n = 0.3), so a 1 % K_oil target is below what the reference resolves there. A 25-point M
-axis halves the cycle's K_oil errors (worst 20 %, median 1 %) for a 40 % longer build.
+the grid-converged film. Measured against direct solves at random points inside the domain
+(``measure_error``; seeds 1, 7, 3, 5 with 40, 80, 60, 60 points), h_c has a median error of
+0.03-0.06 % and a worst of 0.27, 0.32, 0.33 and 0.85 % (the last at M 0.55, U 4.9e-11,
+SRR 116, in the last cells of both the U and the SRR axis, where the cubic stencils use the
+extrapolated padding); the header of the committed table states its own check. Over the
+default 2000 r/min cycle the worst is 0.2 % (notebook 03).
+
+K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
+divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
+transition at M about 1-2.5, where h_c rises with load). Over the random points with
+|n| >= 0.1 the median is 0.3-0.5 % and the worst 1.9-4.9 %; n is within 0.016-0.024 of the
+direct solve's (median 0.0012). Over the 2000 r/min cycle (97 angles with |n| >= 0.1): median
+0.8 %, worst 5.4 % at flank angles where n is -0.12 to -0.20, within 0.9 % where n >= 0.3; the
+series stiffness of film and dry contact that the dynamics sees moves by 0.03 % at the
+median, 0.9 % at worst. At those flank angles the direct solve's own n (513 nodes,
+extrapolated) differs from the 1025-node one by 0.004-0.005, i.e. 3-4 % of K_oil, and the
+evaluator lies within 0.002-0.015 of the 1025-node value: K_oil to 1 % there is below what the
+reference itself resolves.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: about 110 CPU seconds of solves (1044 cells; 130 need 1025 nodes
-and 13 need 2049, the shear-thinned films at high SRR), so under a minute on two idle cores
-(55 s measured; 73 s when the machine was busier); the header records the build's own.
+it runs on two processes: about 107 CPU seconds of solves (2322 cells, the cheapest at
+about 15 ms with the warm start along M, the shear-thinned films at high U and SRR on 1025
+or 2049 nodes at up to 0.6 s), so under a minute on two idle cores (55 s measured); the
+header records the build's own.
 
 Outside the table:
 
@@ -92,7 +96,7 @@ M_RANGE = (0.01, 100.0, 17)
 # piezoviscous-rigid transition (M about 0.6-5), where the load exponent n runs from about
 # 0.5 through negative values and back to the elastic 0.1-0.2 within one cell of M_RANGE
 M_REFINE = (10**-0.25, 10**0.75, 4)
-U_RANGE = (3e-14, 6e-11, 7)
+U_RANGE = (3e-14, 6e-11, 9)
 SRR_RANGE = (0.0, 200.0, 9)
 # cells whose Hertz pressure exceeds this are not solved (the default case reaches 0.9 GPa):
 # they continue the last solved cell along M (g linearly in ln M); evaluate() flags them

@@ -18,12 +18,17 @@ matrix. Cavitation by complementarity, min(P_i, -A_i/|dA_i/dP_i|) = 0, which giv
 Reynolds (Swift-Stieber) outlet condition p = dp/dx = 0 at the free boundary.
 
 Solution: semismooth (active-set) Newton on (P, H0) with the exact dense Jacobian, only the
-pressurised nodes in the linear system, backtracking line search that keeps H > 0; warm start
-from a previous result on the same grid; if a cold start fails, continuation in the
-pressure-viscosity coupling (ln eta scaled by t from 0 to 1). The computational domain
-adapts to the regime: the inlet spans 3.5 + 12 to 24 sqrt(2 H_est) Hertz half-widths (tens of them
-in the rigid-isoviscous regime, a few at heavy load), the outlet 1.3 + 2 sqrt(2 H_est), where
-H_est comes from the Moes formula.
+pressurised nodes in the linear system, backtracking line search that keeps H > 0, the
+Jacobian kept while it contracts (chord steps). Warm start from a previous result: on its grid
+when that still suits the regime, from the previous solution's load tangent when only the load
+changed, else from its pressure stretched with the pressure zone and interpolated onto the
+new grid; if that fails, a cold start, and then continuation in the pressure-viscosity
+coupling (ln eta scaled by t from 0 to 1). The load derivatives solve the Newton system at the
+solution, by iterative refinement on the last chord factorisation when it is still close.
+
+The computational domain adapts to the regime: the inlet spans 3.5 + 12 to 24 sqrt(2 H_est)
+Hertz half-widths (tens of them in the rigid-isoviscous regime, a few at heavy load), the
+outlet 1.3 + 2 sqrt(2 H_est), where H_est comes from the Moes formula.
 """
 
 from __future__ import annotations
@@ -375,10 +380,16 @@ def _matched_h0(st, X, Kpi, P, h_est):
     return float(np.min(h_prev[zone_prev])) * h_est / st["h_est"] - float(np.min(h_new[zone]))
 
 
+def _zone_width(h_est):
+    """Half-width of the pressure zone [Hertz half-widths]: 1 (Hertz) in thin films, about
+    1.5 sqrt(2 H) in the rigid regime."""
+    return max(1.0, 1.5 * math.sqrt(2.0 * h_est))
+
+
 def _initial_guess(X, h_est):
     """Hertzian pressure spread over the rigid pressure zone when the film is thick."""
     r = math.sqrt(2.0 * h_est)
-    width = max(1.0, 1.5 * r)
+    width = _zone_width(h_est)
     P = np.sqrt(np.clip(1.0 - ((X + 0.1 * r) / width) ** 2, 0.0, None))
     P[0] = P[-1] = 0.0
     return P * (0.5 * math.pi / (np.sum(P) * (X[1] - X[0])))
@@ -671,7 +682,9 @@ def solve_line_contact(
         checked a priori (ValueError if too coarse for Moes's film) and a posteriori (a note
         in ``flag`` if too coarse for the solved film).
     previous : EHLResult, optional
-        Warm start: its grid is reused when it still suits the regime.
+        Warm start: its grid is reused when it still suits the regime (and its load tangent
+        predicts the solution when only the load changed); otherwise its pressure is
+        interpolated onto the new grid. The answer is that of a cold solve on the same grid.
     squeeze : float, optional
         Rate of change of the film thickness dh/dt [m/s] (negative: the surfaces approach),
         uniform over the contact (rigid approach); needed when u_e = 0.
@@ -954,7 +967,9 @@ def _solve(
             # a new grid for this regime: the previous pressure (Hertz-scaled) interpolated
             # onto it, rescaled to carry the load, as the starting point
             st = previous._state
-            P0 = np.interp(X, st["X"], st["P"], left=0.0, right=0.0)
+            # stretched with the width of the pressure zone (rigid: ~ sqrt(2 H) half-widths)
+            stretch = _zone_width(h_est) / _zone_width(st["h_est"])
+            P0 = np.interp(X / stretch, st["X"], st["P"], left=0.0, right=0.0)
             P0[0] = P0[-1] = 0.0
             carried = (X[1] - X[0]) * float(np.sum(P0))
             if carried > 0.0:
