@@ -93,8 +93,8 @@ TABLE_FILE = "ehl_film_table.npz"
 # table axes (defaults): ln M, ln U, ln(1 + SRR)
 M_RANGE = (0.01, 100.0, 17)
 # the cells of the M axis between these two nodes are divided into this many: the
-# piezoviscous-rigid transition (M about 0.6-5), where the load exponent n runs from about
-# 0.5 through negative values and back to the elastic 0.1-0.2 within one cell of M_RANGE
+# piezoviscous-rigid transition (M 0.56-5.6), where the load exponent n runs from about 0.6
+# through negative values and back to the elastic 0.1-0.2 within one cell of M_RANGE
 M_REFINE = (10**-0.25, 10**0.75, 4)
 U_RANGE = (3e-14, 6e-11, 9)
 SRR_RANGE = (0.0, 200.0, 9)
