@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from vtlib import ehl
-from vtlib.ehl import Lubricant
+from vtlib.ehl import Lubricant, solver
 
 E_PRIME = 206e9 / (1 - 0.3**2)  # steel on steel [Pa]
 R = 0.01
@@ -135,6 +135,53 @@ def test_load_exponent_through_the_piezoviscous_rigid_transition():
     assert default < -0.1 and finer < -0.1
     assert abs(default - finer) < 3e-3
     assert single - finer > 0.01
+
+
+def test_thick_film_load_exponent_from_the_secant():
+    # rigid-isoviscous limit: h ~ 1/w, so n = 1 at every load (the fixed-active-set Newton
+    # derivative drifts by 0.003 over these loads: the pinned cavitation node)
+    for w in (80.0, 100.0, 125.0):
+        r = ehl.solve_line_contact(w, R, E_PRIME, 1.0, 0.0, RIGID_OIL)
+        assert -r.dh_c_dw * w / r.h_c == pytest.approx(1.0, abs=1e-3)
+    # piezoviscous thick film (M 0.26, SRR 57): against a fit of 1025-node films over +-15 %
+    # of the load on one physical grid, the default n is within 0.006 and one 513-node
+    # Newton derivative more than 0.008 off
+    lub = ehl.load_lubricant()
+    w, r_, u, us = _dimensionless_point(0.264, 1.551e-12, 56.88, lub)
+    base = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=1025, extrapolate=False)
+    X = base.x / base.hertz_half_width
+    f = np.linspace(0.85, 1.15, 13)
+    log_h = []
+    for fi in f:
+        # the same physical nodes at the load w fi: X scales as 1/b ~ w^(-1/2)
+        xs = X / math.sqrt(fi)
+        k = solver.kernel_matrix(xs.size, xs[1] - xs[0])
+        p0 = np.interp(xs, X, base.p / base.hertz_pressure)
+        p0 *= 0.5 * math.pi / ((xs[1] - xs[0]) * p0.sum())
+        res = solver._solve(
+            load_per_length=w * fi,
+            radius=r_,
+            e_prime=E_PRIME,
+            entrainment_velocity=u,
+            sliding_velocity=us,
+            lubricant=lub,
+            n_nodes=xs.size,
+            previous=None,
+            squeeze=None,
+            roughness=None,
+            reference_depth=None,
+            tol=1e-9,
+            max_iter=60,
+            method="newton",
+            _grid=(xs, k, -k[:, 1:-1] / math.pi),
+            _warm=(p0, base._state["H0"]),
+        )
+        log_h.append(math.log(res.h_c))
+    n_ref = -np.polyfit(np.log(f), log_h, 3)[-2]
+    default = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub)
+    newton = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=513, extrapolate=False)
+    assert abs(-default.dh_c_dw * w / default.h_c - n_ref) < 0.006
+    assert abs(-newton.dh_c_dw * w / newton.h_c - n_ref) > 0.008
 
 
 def test_auto_grid_follows_a_shear_thinned_film():

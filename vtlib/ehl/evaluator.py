@@ -30,11 +30,11 @@ train's loads up to 2.5x, |u_e| floored at 0.05 m/s) reaches M 0.03-102, U 1.0e-
 SRR 0.3-147, p_H up to 0.9 GPa (M above 100 only at 2.5x the rigid-train load).
 
 The cells are solved by ``solve_line_contact`` with its defaults: the grid follows the
-solved film (``n_nodes="auto"``) and h_c, h_min and their load derivatives are Richardson
-extrapolated to zero spacing (the solver's docstring), so a cell is within about 0.1 % of
-the grid-converged film. Measured against direct solves at random points inside the domain
+solved film (``n_nodes="auto"``), h_c and h_min are Richardson extrapolated to zero spacing
+and their load exponents extrapolated too, or taken from a secant in thick films (the
+solver's docstring), so a cell is within about 0.1 % of the grid-converged film. Measured against direct solves at random points inside the domain
 (``measure_error``; seeds 1, 7, 3, 5 with 40, 80, 60, 60 points), h_c has a median error of
-0.03-0.06 % and a worst of 0.27, 0.32, 0.33 and 0.85 % (the last at M 0.55, U 4.9e-11,
+0.02-0.03 % and a worst of 0.27, 0.32, 0.33 and 0.86 % (the last at M 0.55, U 4.9e-11,
 SRR 116, in the last cells of both the U and the SRR axis, where the cubic stencils use the
 extrapolated padding); the header of the committed table states its own check. Over the
 default 2000 r/min cycle the worst is 0.2 % (notebook 03).
@@ -42,20 +42,21 @@ default 2000 r/min cycle the worst is 0.2 % (notebook 03).
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
 transition at M about 1-2.5, where h_c rises with load). Over the random points with
-|n| >= 0.1 the median is 0.3-0.5 % and the worst 1.9-4.9 %; n is within 0.016-0.024 of the
-direct solve's (median 0.0012). Over the 2000 r/min cycle (97 angles with |n| >= 0.1): median
-0.8 %, worst 5.4 % at flank angles where n is -0.12 to -0.20, within 0.9 % where n >= 0.3; the
-series stiffness of film and dry contact that the dynamics sees moves by 0.03 % at the
-median, 0.9 % at worst. At those flank angles the direct solve's own n (513 nodes,
-extrapolated) differs from the 1025-node one by 0.004-0.005, i.e. 3-4 % of K_oil, and the
-evaluator lies within 0.002-0.015 of the 1025-node value: K_oil to 1 % there is below what the
-reference itself resolves.
+|n| >= 0.1 the median is 0.16-0.22 % and the worst 1.7, 2.2, 3.2 and 6.8 % (the last at
+n = 0.12 in the last U cell); n is within 0.007-0.024 of the direct solve's (median
+0.0005-0.001). Over the 2000 r/min cycle (97 angles with |n| >= 0.1): median 0.8 %, worst
+5.4 % at flank angles where n is -0.12 to -0.20, within 0.82 % where n >= 0.3; the series
+stiffness of film and dry contact that the dynamics sees moves by 0.05 % at the median,
+0.9 % at worst. At those flank angles the direct solve's own n (513 nodes, extrapolated)
+differs from the 1025-node one by 0.004-0.005, i.e. 3-4 % of K_oil, and the evaluator lies
+within 0.002-0.015 of the 1025-node value: K_oil to 1 % there is below what the reference
+itself resolves.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: about 107 CPU seconds of solves (2322 cells, the cheapest at
+it runs on two processes: about 111 CPU seconds of solves (2322 cells, the cheapest at
 about 15 ms with the warm start along M, the shear-thinned films at high U and SRR on 1025
-or 2049 nodes at up to 0.6 s), so under a minute on two idle cores (55 s measured); the
+or 2049 nodes at up to 0.6 s), so under a minute on two idle cores (57 s measured); the
 header records the build's own.
 
 Outside the table:

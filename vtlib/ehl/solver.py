@@ -24,7 +24,9 @@ when that still suits the regime, from the previous solution's load tangent when
 changed, else from its pressure stretched with the pressure zone and interpolated onto the
 new grid; if that fails, a cold start, and then continuation in the pressure-viscosity
 coupling (ln eta scaled by t from 0 to 1). The load derivatives solve the Newton system at the
-solution, by iterative refinement on the last chord factorisation when it is still close.
+solution, by iterative refinement on the last chord factorisation when it is still close; in
+thick films, where that derivative (one active set) is a sawtooth in the load, the load
+exponents come from a secant instead (``extrapolate`` below).
 
 The computational domain adapts to the regime: the inlet spans 3.5 + 12 to 24 sqrt(2 H_est)
 Hertz half-widths (tens of them in the rigid-isoviscous regime, a few at heavy load), the
@@ -51,14 +53,19 @@ NODES_PER_SQRT_2H = 15.0
 # about 0.5 % of the fine-grid limit down to sqrt(2 H_c)/dX = 7, measured at M = 56, SRR = 115)
 FILM_NODES_PER_SQRT_2H = 8.0
 MIN_AUTO_NODES = 513
-# Hertzian film (Moes's estimate) below which the load derivatives are extrapolated with the
-# film: from the elastic regime up through the piezoviscous-rigid transition their grid error
-# is second order (at M 1-2 one 513-node grid leaves the load exponent n 0.005-0.02 high;
-# extrapolated, within about 0.004 of the grid-converged value, measured against fits of
-# 1025- and 2049-node films over +-4 % of the load). In thicker films the pinned cavitation
-# node dominates: n jumps by about 0.01 each time the boundary crosses a node, more on the
+# Hertzian films (Moes's estimate) between which the load exponents pass from the Richardson
+# pair's to the thick-film secant's (linear blend). Below, their grid error is second order
+# through the piezoviscous-rigid transition (at M 1-2 one 513-node grid leaves n 0.005-0.02
+# high; extrapolated, within about 0.004 of the grid-converged value, measured against fits of
+# 1025- and 2049-node films over +-4 % of the load). Above, the pinned cavitation node
+# dominates: n jumps by about 0.025 each time the boundary crosses a node, more on the
 # every-other-node grid, and extrapolation would amplify it
-DERIVATIVE_EXTRAPOLATION_H = 3.0
+DERIVATIVE_BLEND_H = (2.5, 4.0)
+# relative load step of the secant that gives the load exponents in thicker films
+# (_secant_exponents): one tooth of the pinned-boundary sawtooth spans about 14 % of the load on
+# 513 nodes; +-10 % leaves 0.002-0.006 in n against fits of 2049-node films on the same
+# physical grid (Newton: up to 0.014), and the rigid-isoviscous n = 1 within 0.0007
+SECANT_STEP = 0.10
 MAX_AUTO_NODES = 2049
 
 
@@ -469,7 +476,7 @@ def _newton_step(fac, A, P, dx):
     return dP, float(sol[-1])
 
 
-def _newton(sysm, P, H0, tol, max_iter, plain=False):
+def _newton(sysm, P, H0, tol, max_iter, plain=False, final_factor=True):
     """Semismooth Newton (active set) on (P, H0), reusing the Jacobian while it contracts.
 
     Returns (P, H0, iterations, converged, residual, factor); ``factor`` is the LU of the
@@ -550,7 +557,7 @@ def _newton(sysm, P, H0, tol, max_iter, plain=False):
     if m0 >= tol:
         return P, H0, it, False, m0, None
     P = np.maximum(P, 0.0)
-    if fac is None or drift > 1e-6 or fac.get("full"):
+    if final_factor and (fac is None or drift > 1e-6 or fac.get("full")):
         ev = sysm.evaluate(P, H0, jacobian=True)
         active = P[1:-1] < -ev["A"] / _diag(ev)
         if fac is not None and not fac.get("full") and np.array_equal(active, fac["active"]):
@@ -704,9 +711,10 @@ def solve_line_contact(
         M <= 3 and 1-4 % thin at M = 10-100); a second solve on every other node (warm
         started from this one, about a quarter of its cost) gives
         h = (4 h_fine - h_coarse) / 3 for h_c and h_min, for their load derivatives where
-        their grid error is second order (Moes's Hertzian film below
-        ``DERIVATIVE_EXTRAPOLATION_H``, through the piezoviscous-rigid transition; in thicker
-        films the fine grid's load exponent is kept), and the
+        their grid error is second order (through the piezoviscous-rigid transition; in
+        thicker films, Moes's Hertzian film above ``DERIVATIVE_BLEND_H``, the load exponents
+        come from a secant of two solves at +-``SECANT_STEP`` of the load on the fine grid's
+        physical nodes, blended in between), and the
         lambda ratio from that h_min. x, p, h, p_max, traction and the approach are those of
         the ``n_nodes`` grid. ``grid_correction`` records the change of h_c. Not applied with
         ``method="plain"``, below 2 * 65 - 1 nodes, or when the coarse solve fails.
@@ -833,6 +841,8 @@ def _solve_extrapolated(extrapolate, **kw):
                 method="newton",
                 _grid=grid,
                 _warm=(Pc, H0c),
+                # the coarse grid's load derivative enters only below the secant's films
+                _derivatives=_secant_weight(fine) < 1.0,
             )
         )
     except EHLConvergenceError:
@@ -847,18 +857,26 @@ def _solve_extrapolated(extrapolate, **kw):
     h_min = rich(fine.h_min, coarse.h_min)
     if not (h_c > 0.0 and h_min > 0.0):
         return fine
-    if (
-        math.isfinite(fine.moes_M)
-        and _moes_hc_hertzian(fine.moes_M, fine.moes_L) < DERIVATIVE_EXTRAPOLATION_H
-    ):
-        dh_c_dw = rich(fine.dh_c_dw, coarse.dh_c_dw)
-        dh_min_dw = rich(fine.dh_min_dw, coarse.dh_min_dw)
-    else:
-        # thick film: the every-other-node grid's load derivative is not yet second order
-        # (rigid-isoviscous: n = -dln h/dln w is 0.970 there, 1.001 on 513 nodes, exact 1), so
-        # the fine grid's load exponent is kept: d h / d w scaled with h
-        dh_c_dw = fine.dh_c_dw * h_c / fine.h_c
-        dh_min_dw = fine.dh_min_dw * h_min / fine.h_min
+    # the load exponents: extrapolated with the film where their grid error is second order,
+    # from a secant in thick films (the Newton derivative is that of one active set, and the
+    # discrete cavitation boundary, pinned to a node, makes it a sawtooth in the load,
+    # +-0.013 on 513 nodes; the secant of two solves at +-SECANT_STEP on the fine grid spans
+    # about one tooth), blended linearly across DERIVATIVE_BLEND_H so that n stays continuous
+    w = fine.load_per_length
+    s = _secant_weight(fine)
+    n_c = n_min = 0.0
+    if s < 1.0:
+        n_c = -rich(fine.dh_c_dw, coarse.dh_c_dw) * w / h_c
+        n_min = -rich(fine.dh_min_dw, coarse.dh_min_dw) * w / h_min
+    if s > 0.0:
+        sec_c, sec_min = _secant_exponents(fine, kw)
+        if sec_c is None:  # a secant solve failed: the fine grid's Newton exponents
+            sec_c = -fine.dh_c_dw * w / fine.h_c
+            sec_min = -fine.dh_min_dw * w / fine.h_min
+        n_c = (1.0 - s) * n_c + s * sec_c
+        n_min = (1.0 - s) * n_min + s * sec_min
+    dh_c_dw = -n_c * h_c / w
+    dh_min_dw = -n_min * h_min / w
     return replace(
         fine,
         h_c=h_c,
@@ -868,6 +886,61 @@ def _solve_extrapolated(extrapolate, **kw):
         lambda_ratio=math.nan if kw["roughness"] is None else h_min / kw["roughness"],
         iterations=fine.iterations + coarse.iterations,
         grid_correction=h_c / fine.h_c - 1.0,
+    )
+
+
+def _secant_weight(fine):
+    """Weight of the secant's load exponents against the Richardson pair's: 0 below
+    DERIVATIVE_BLEND_H[0] (Moes's Hertzian film), 1 above DERIVATIVE_BLEND_H[1], linear
+    between."""
+    if not math.isfinite(fine.moes_M):
+        return 0.0
+    lo, hi = DERIVATIVE_BLEND_H
+    return min(1.0, max(0.0, (_moes_hc_hertzian(fine.moes_M, fine.moes_L) - lo) / (hi - lo)))
+
+
+def _secant_exponents(fine, kw):
+    """Load exponents -d ln h/d ln w of h_c and h_min from solves at w (1 +- SECANT_STEP) on
+    the physical grid of ``fine``, each started from its load tangent; (None, None) if one
+    fails."""
+    st = fine._state
+    if "dP_dw" not in st:
+        return None, None
+    w = fine.load_per_length
+    X = st["X"]
+    h = []
+    for f in (1.0 + SECANT_STEP, 1.0 - SECANT_STEP):
+        dw = w * (f - 1.0)
+        # the same physical grid (X scales as 1/b, b ~ sqrt(w)): a grid fixed in Hertz units
+        # would lengthen the inlet with the load, and the truncated inlet's film with it
+        Xs = X / math.sqrt(f)
+        Ks = kernel_matrix(X.size, Xs[1] - Xs[0])
+        Pw = np.interp(Xs, X, np.maximum(st["P"] + st["dP_dw"] * dw, 0.0))
+        Pw[0] = Pw[-1] = 0.0
+        Pw *= 0.5 * math.pi / ((Xs[1] - Xs[0]) * float(np.sum(Pw)))
+        try:
+            r = _solve(
+                **dict(
+                    kw,
+                    load_per_length=w * f,
+                    previous=None,
+                    # as for the coarse partner: 1e-7 in pressure moves h by ~1e-8 relative,
+                    # far below what the secant resolves
+                    tol=max(kw["tol"], 1e-7),
+                    roughness=None,
+                    method="newton",
+                    _grid=(Xs, Ks, -Ks[:, 1:-1] / math.pi),
+                    _warm=(Pw, st["H0"] + st["dH0_dw"] * dw),
+                    _derivatives=False,
+                )
+            )
+        except EHLConvergenceError:
+            return None, None
+        h.append((r.h_c, r.h_min))
+    span = math.log((1.0 + SECANT_STEP) / (1.0 - SECANT_STEP))
+    return (
+        -math.log(h[0][0] / h[1][0]) / span,
+        -math.log(h[0][1] / h[1][1]) / span,
     )
 
 
@@ -888,6 +961,7 @@ def _solve(
     method,
     _grid=None,
     _warm=None,
+    _derivatives=True,
 ):
     """One solve on one grid (``_grid``: a given grid (X, K, Kpi) with a warm start
     ``_warm`` = (P, H0), no spacing check: the coarse grid of the extrapolation)."""
@@ -991,7 +1065,9 @@ def _solve(
     def attempt(P_start, H0_start, t, plain=False):
         prob = _Problem(lam=lam, sig=sig, S=S, p_h=p_h, lub=lub, t=t)
         sysm = _System(X, K, prob, Kpi)
-        return sysm, _newton(sysm, P_start, H0_start, tol, max_iter, plain=plain)
+        return sysm, _newton(
+            sysm, P_start, H0_start, tol, max_iter, plain=plain, final_factor=_derivatives
+        )
 
     def h0_for(P):
         # H0 such that the smallest film over the pressurised zone equals the estimate
@@ -1058,7 +1134,7 @@ def _solve(
     Hmin, imin, tmin = _hmin(X, H)
 
     # derivatives with respect to the load from the converged Newton system
-    if fac is not None:
+    if fac is not None and _derivatives:
         dP, dH0 = _derivative_wrt_load(sysm, P, H0, w, (R, ep, ue, us, lub, squeeze), fac)
         dH = dH0 - (K @ dP) / math.pi
         db2R_dw = scale_h / w  # b^2/R is proportional to w
@@ -1102,7 +1178,7 @@ def _solve(
         "w": w,
         "kinematics": (R, ep, ue, us, squeeze, lub),
     }
-    if fac is not None:
+    if fac is not None and _derivatives:
         state["dP_dw"], state["dH0_dw"] = dP, dH0
     return EHLResult(
         x=x,
