@@ -33,11 +33,12 @@ The cells are solved by ``solve_line_contact`` with its defaults: the grid follo
 solved film (``n_nodes="auto"``), h_c and h_min are Richardson extrapolated to zero spacing
 and their load exponents extrapolated too, or taken from a secant in thick films (the
 solver's docstring), so a cell is within about 0.1 % of the grid-converged film. Measured
-against direct solves at random points inside the domain (``measure_error``; seeds 1, 7, 3, 5 with 40, 80, 60, 60 points), h_c has a median error of
-0.02-0.03 % and a worst of 0.27, 0.32, 0.33 and 0.86 % (the last at M 0.55, U 4.9e-11,
-SRR 116, in the last cells of both the U and the SRR axis, where the cubic stencils use the
-extrapolated padding); the header of the committed table states its own check. Over the
-default 2000 r/min cycle the worst is 0.2 % (notebook 03).
+against direct solves at random points inside the domain (``measure_error``; seeds 1, 7, 3,
+5 with 40, 80, 60, 60 points), h_c has a median error of 0.02-0.03 % and a worst of 0.27,
+0.32, 0.33 and 0.86 % (the last at M 0.55, U 4.9e-11, SRR 116, in the last cells of both the
+U and the SRR axis, where the cubic stencils use the extrapolated padding); the header of
+the committed table states its own check. Over the default 2000 r/min cycle the worst is
+0.2 % (notebook 03).
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
