@@ -209,6 +209,18 @@ def test_film_stiffness_routes_agree(definition):
     assert k_newton == pytest.approx(k_incr, rel=1e-3)
 
 
+def test_film_stiffness_routes_agree_in_a_thick_film():
+    # M 0.26, SRR 57: an increment that spans the pinned-boundary sawtooth (eps = 0.1) agrees
+    # with the solver's secant within 1 %
+    lub = ehl.load_lubricant()
+    w, r_, u, us = _dimensionless_point(0.264, 1.551e-12, 56.88, lub)
+    r = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub)
+    args = (w, r_, E_PRIME, u, 0.014, us, lub)
+    k_newton = ehl.oil_film_stiffness(*args, result=r)
+    k_incr = ehl.oil_film_stiffness(*args, route="increment", eps=0.1, result=r)
+    assert k_newton == pytest.approx(k_incr, rel=1e-2)
+
+
 def test_film_stiffness_exponent_is_between_rigid_and_elastic():
     # K_oil = w L/(n h_c) with n between Dowson-Toyoda's 0.10 and rigid 1
     lub = ehl.load_lubricant()

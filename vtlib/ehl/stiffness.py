@@ -13,9 +13,13 @@ load and can even grow with it (elastic flattening at the centre) while h_min st
 K_oil ("central") is then huge or negative, K_oil ("minimum") stays positive. Such values are
 reported as computed, never clipped.
 
-The derivative comes from the converged Newton system (``route="newton"``, the implicit
-function theorem with the LU of the final Jacobian) or from two solves at w (1 +- eps)
-(``route="increment"``); the two agree (tests).
+The derivative comes from the solver (``route="newton"``: the implicit function theorem on
+the converged Newton system, Richardson extrapolated; in thick films, Moes's H above about
+2.5, a secant of two solves at +-10 % of the load, see ``solve_line_contact``) or from two
+solves at w (1 +- eps) (``route="increment"``). They agree within 0.1 % in elastic films
+(tests). In thick films a small increment measures the local slope of the discrete film,
+which carries the sawtooth of the pinned cavitation node: at eps = 1e-3 it can be 2-4 % off
+the solver's value, at eps = 0.1 within 1 % (tests).
 """
 
 from __future__ import annotations
