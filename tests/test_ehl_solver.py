@@ -153,11 +153,9 @@ def test_thick_film_load_exponent_from_the_secant():
     f = np.linspace(0.85, 1.15, 13)
     log_h = []
     for fi in f:
-        # the same physical nodes at the load w fi: X scales as 1/b ~ w^(-1/2)
-        xs = X / math.sqrt(fi)
-        k = solver.kernel_matrix(xs.size, xs[1] - xs[0])
-        p0 = np.interp(xs, X, base.p / base.hertz_pressure)
-        p0 *= 0.5 * math.pi / ((xs[1] - xs[0]) * p0.sum())
+        # the same physical nodes at the load w fi (X scales as 1/b ~ w^(-1/2))
+        grid = solver._physical_grid(X, fi)
+        p0 = solver._pressure_on(grid[0], X, base.p / base.hertz_pressure)
         res = solver._solve(
             load_per_length=w * fi,
             radius=r_,
@@ -165,7 +163,7 @@ def test_thick_film_load_exponent_from_the_secant():
             entrainment_velocity=u,
             sliding_velocity=us,
             lubricant=lub,
-            n_nodes=xs.size,
+            n_nodes=X.size,
             previous=None,
             squeeze=None,
             roughness=None,
@@ -173,7 +171,7 @@ def test_thick_film_load_exponent_from_the_secant():
             tol=1e-9,
             max_iter=60,
             method="newton",
-            _grid=(xs, k, -k[:, 1:-1] / math.pi),
+            _grid=grid,
             _warm=(p0, base._state["H0"]),
         )
         log_h.append(math.log(res.h_c))

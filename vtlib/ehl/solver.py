@@ -387,6 +387,23 @@ def _matched_h0(st, X, Kpi, P, h_est):
     return float(np.min(h_prev[zone_prev])) * h_est / st["h_est"] - float(np.min(h_new[zone]))
 
 
+def _pressure_on(X_new, X_old, P_old, stretch=1.0):
+    """P_old (on nodes X_old) interpolated onto X_new / stretch and rescaled to carry the load
+    (int P dX = pi/2); None if nothing of it lands on the new grid."""
+    P = np.interp(X_new / stretch, X_old, P_old, left=0.0, right=0.0)
+    P[0] = P[-1] = 0.0
+    carried = (X_new[1] - X_new[0]) * float(np.sum(P))
+    return P * (0.5 * math.pi / carried) if carried > 0.0 else None
+
+
+def _physical_grid(X, load_ratio):
+    """(X, K, Kpi) of the nodes X [Hertz half-widths at load w] at the load w load_ratio: the
+    same physical positions, X / sqrt(load_ratio) since b ~ sqrt(w)."""
+    Xs = X / math.sqrt(load_ratio)
+    Ks = kernel_matrix(X.size, Xs[1] - Xs[0])
+    return Xs, Ks, -Ks[:, 1:-1] / math.pi
+
+
 def _zone_width(h_est):
     """Half-width of the pressure zone [Hertz half-widths]: 1 (Hertz) in thin films, about
     1.5 sqrt(2 H) in the rigid regime."""
@@ -809,6 +826,7 @@ def _solve_extrapolated(extrapolate, **kw):
     n_nodes, previous = kw["n_nodes"], kw["previous"]
     if not extrapolate or kw["method"] == "plain" or n_nodes < 2 * MIN_NODES - 1:
         return fine
+    s = _secant_weight(fine)
     st = fine._state
     X = st["X"]
     prev_st = previous._state if previous is not None else None
@@ -842,7 +860,7 @@ def _solve_extrapolated(extrapolate, **kw):
                 _grid=grid,
                 _warm=(Pc, H0c),
                 # the coarse grid's load derivative enters only below the secant's films
-                _derivatives=_secant_weight(fine) < 1.0,
+                _derivatives=s < 1.0,
             )
         )
     except EHLConvergenceError:
@@ -863,7 +881,6 @@ def _solve_extrapolated(extrapolate, **kw):
     # +-0.013 on 513 nodes; the secant of two solves at +-SECANT_STEP on the fine grid spans
     # about one tooth), blended linearly across DERIVATIVE_BLEND_H so that n stays continuous
     w = fine.load_per_length
-    s = _secant_weight(fine)
     n_c = n_min = 0.0
     if s < 1.0:
         n_c = -rich(fine.dh_c_dw, coarse.dh_c_dw) * w / h_c
@@ -911,13 +928,12 @@ def _secant_exponents(fine, kw):
     h = []
     for f in (1.0 + SECANT_STEP, 1.0 - SECANT_STEP):
         dw = w * (f - 1.0)
-        # the same physical grid (X scales as 1/b, b ~ sqrt(w)): a grid fixed in Hertz units
-        # would lengthen the inlet with the load, and the truncated inlet's film with it
-        Xs = X / math.sqrt(f)
-        Ks = kernel_matrix(X.size, Xs[1] - Xs[0])
-        Pw = np.interp(Xs, X, np.maximum(st["P"] + st["dP_dw"] * dw, 0.0))
-        Pw[0] = Pw[-1] = 0.0
-        Pw *= 0.5 * math.pi / ((Xs[1] - Xs[0]) * float(np.sum(Pw)))
+        # the same physical grid: a grid fixed in Hertz units would lengthen the inlet with
+        # the load, and the truncated inlet's film with it
+        grid = _physical_grid(X, f)
+        Pw = _pressure_on(grid[0], X, np.maximum(st["P"] + st["dP_dw"] * dw, 0.0))
+        if Pw is None:
+            return None, None
         try:
             r = _solve(
                 **dict(
@@ -929,7 +945,7 @@ def _secant_exponents(fine, kw):
                     tol=max(kw["tol"], 1e-7),
                     roughness=None,
                     method="newton",
-                    _grid=(Xs, Ks, -Ks[:, 1:-1] / math.pi),
+                    _grid=grid,
                     _warm=(Pw, st["H0"] + st["dH0_dw"] * dw),
                     _derivatives=False,
                 )
@@ -1043,11 +1059,8 @@ def _solve(
             st = previous._state
             # stretched with the width of the pressure zone (rigid: ~ sqrt(2 H) half-widths)
             stretch = _zone_width(h_est) / _zone_width(st["h_est"])
-            P0 = np.interp(X / stretch, st["X"], st["P"], left=0.0, right=0.0)
-            P0[0] = P0[-1] = 0.0
-            carried = (X[1] - X[0]) * float(np.sum(P0))
-            if carried > 0.0:
-                P0 *= 0.5 * math.pi / carried
+            P0 = _pressure_on(X, st["X"], st["P"], stretch)
+            if P0 is not None:
                 warm_starts.append((P0, _matched_h0(st, X, Kpi, P0, h_est)))
     dx = X[1] - X[0]
     dx_max = required_spacing(h_est)
