@@ -143,39 +143,20 @@ def test_thick_film_load_exponent_from_the_secant():
     for w in (80.0, 100.0, 125.0):
         r = ehl.solve_line_contact(w, R, E_PRIME, 1.0, 0.0, RIGID_OIL)
         assert -r.dh_c_dw * w / r.h_c == pytest.approx(1.0, abs=1e-3)
+    # the fixed-node fit that serves as the reference below gives the same limit
+    one = ehl.solve_line_contact(
+        100.0, R, E_PRIME, 1.0, 0.0, RIGID_OIL, n_nodes=513, extrapolate=False
+    )
+    assert solver._fixed_node_exponent(one, np.linspace(0.9, 1.1, 5), 2) == pytest.approx(
+        1.0, abs=1e-3
+    )
     # piezoviscous thick film (M 0.26, SRR 57): against a fit of 1025-node films over +-15 %
     # of the load on one physical grid, the default n is within 0.006 and one 513-node
     # Newton derivative more than 0.008 off
     lub = ehl.load_lubricant()
     w, r_, u, us = _dimensionless_point(0.264, 1.551e-12, 56.88, lub)
     base = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=1025, extrapolate=False)
-    X = base.x / base.hertz_half_width
-    f = np.linspace(0.85, 1.15, 13)
-    log_h = []
-    for fi in f:
-        # the same physical nodes at the load w fi (X scales as 1/b ~ w^(-1/2))
-        grid = solver._physical_grid(X, fi)
-        p0 = solver._pressure_on(grid[0], X, base.p / base.hertz_pressure)
-        res = solver._solve(
-            load_per_length=w * fi,
-            radius=r_,
-            e_prime=E_PRIME,
-            entrainment_velocity=u,
-            sliding_velocity=us,
-            lubricant=lub,
-            n_nodes=X.size,
-            previous=None,
-            squeeze=None,
-            roughness=None,
-            reference_depth=None,
-            tol=1e-9,
-            max_iter=60,
-            method="newton",
-            _grid=grid,
-            _warm=(p0, base._state["H0"]),
-        )
-        log_h.append(math.log(res.h_c))
-    n_ref = -np.polyfit(np.log(f), log_h, 3)[-2]
+    n_ref = solver._fixed_node_exponent(base, np.linspace(0.85, 1.15, 13), 3)
     default = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub)
     newton = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=513, extrapolate=False)
     assert abs(-default.dh_c_dw * w / default.h_c - n_ref) < 0.006

@@ -906,6 +906,44 @@ def _solve_extrapolated(extrapolate, **kw):
     )
 
 
+def _fixed_node_exponent(base, factors, degree):
+    """Load exponent n = -d ln h_c/d ln w of ``base`` (a solve on one grid, not extrapolated)
+    from a polynomial fit (``degree``) of ln h_c against ln f over solves at the loads
+    w f (``factors``), each on the same physical nodes as ``base`` and warm-started from its
+    pressure. The fit runs through the discrete film across several teeth of the
+    pinned-cavitation-node sawtooth and averages it out: a grid-convergence reference for
+    checks and audits (``benchmarks/ehl_load_exponent.py``), about ``len(factors)`` solves."""
+    st = base._state
+    X = st["X"]
+    R, ep, ue, us, squeeze, lub = st["kinematics"]
+    w = base.load_per_length
+    log_h = []
+    for f in factors:
+        grid = _physical_grid(X, f)
+        P0 = _pressure_on(grid[0], X, st["P"])
+        r = _solve(
+            load_per_length=w * f,
+            radius=R,
+            e_prime=ep,
+            entrainment_velocity=ue,
+            sliding_velocity=us,
+            lubricant=lub,
+            n_nodes=X.size,
+            previous=None,
+            squeeze=squeeze,
+            roughness=None,
+            reference_depth=None,
+            tol=1e-9,
+            max_iter=60,
+            method="newton",
+            _grid=grid,
+            _warm=(P0, st["H0"]),
+            _derivatives=False,
+        )
+        log_h.append(math.log(r.h_c))
+    return float(-np.polyfit(np.log(factors), log_h, degree)[-2])
+
+
 def _secant_weight(fine):
     """Weight of the secant's load exponents against the Richardson pair's: 0 below
     DERIVATIVE_BLEND_H[0] (Moes's Hertzian film), 1 above DERIVATIVE_BLEND_H[1], linear
