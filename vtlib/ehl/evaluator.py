@@ -48,10 +48,12 @@ n = 0.12 in the last U cell); n is within 0.007-0.024 of the direct solve's (med
 0.0005-0.001). Over the 2000 r/min cycle (97 angles with |n| >= 0.1): median 0.8 %, worst
 5.4 % at flank angles where n is -0.12 to -0.20, within 0.82 % where n >= 0.3; the series
 stiffness of film and dry contact that the dynamics sees moves by 0.05 % at the median,
-0.9 % at worst. At those flank angles the direct solve's own n (513 nodes, extrapolated)
-differs from the 1025-node one by 0.004-0.005, i.e. 3-4 % of K_oil, and the evaluator lies
-within 0.002-0.015 of the 1025-node value: K_oil to 1 % there is below what the reference
-itself resolves.
+0.9 % at worst. Against grid-converged load exponents (extrapolated fixed-node fits of 1025-
+and 2049-node films, ``benchmarks/ehl_load_exponent.py``) at the six half-degree flank angles
+where evaluator and direct solve differ most (n -0.12 to -0.21), the direct solve's K_oil is
+2-8 % off and the evaluator's 1.5-17 %: at the deepest point of the transition the 513-node
+solve and its 257-node partner are not in the asymptotic range for the load derivative, and
+the table adds its interpolation error along ln U.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
