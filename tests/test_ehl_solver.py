@@ -118,23 +118,35 @@ def test_grid_error_is_second_order_and_extrapolation_removes_it():
     assert abs(n[0] - n[1]) < 0.01
 
 
+def _converged_exponent(w, r, u, us, lub):
+    """Grid-converged load exponent of h_c: fixed-node fits (13 loads over +-15 %, a quintic)
+    on 1025 and 2049 nodes, extrapolated as (4 n_2049 - n_1025)/3 (at flank angles of the
+    default cycle within 0.0003 of 4097-node fits; benchmarks/ehl_load_exponent.py)."""
+    n = []
+    for nodes in (1025, 2049):
+        base = ehl.solve_line_contact(w, r, E_PRIME, u, us, lub, n_nodes=nodes, extrapolate=False)
+        n.append(solver._fixed_node_exponent(base, np.linspace(0.85, 1.15, 13), 5))
+    return (4.0 * n[1] - n[0]) / 3.0
+
+
 def test_load_exponent_through_the_piezoviscous_rigid_transition():
-    # M = 1.6, L = 7 (U 3e-12): h_c rises with load (n < 0). A single 513-node grid leaves n
-    # 0.02 high there; the default (513 + 257 nodes, extrapolated) lands within 0.003 of the
-    # 1025 + 513 pair, and both are negative
+    # M = 1.53, U 8e-12, SRR 0.77 (a flank angle of the default cycle at 2000 r/min): h_c
+    # rises with load (n about -0.21). The default there is the 1025 + 513 pair
+    # (TRANSITION_H) and its n is within 0.002 of the grid-converged exponent (K_oil within
+    # 1 %); the 513 + 257 pair is more than 0.003 off
     lub = ehl.load_lubricant()
-    w, r, u, us = _dimensionless_point(1.6, 3e-12, 0.3, lub)
+    w, r, u, us = _dimensionless_point(1.53, 8e-12, 0.77, lub)
     args = (w, r, E_PRIME, u, us, lub)
 
     def n_of(res):
         return -res.dh_c_dw * w / res.h_c
 
-    default = n_of(ehl.solve_line_contact(*args))
-    finer = n_of(ehl.solve_line_contact(*args, n_nodes=1025))
-    single = n_of(ehl.solve_line_contact(*args, n_nodes=513, extrapolate=False))
-    assert default < -0.1 and finer < -0.1
-    assert abs(default - finer) < 3e-3
-    assert single - finer > 0.01
+    ref = _converged_exponent(w, r, u, us, lub)
+    default = ehl.solve_line_contact(*args)
+    assert default.x.size == solver.TRANSITION_NODES
+    assert ref < -0.15
+    assert abs(n_of(default) - ref) < 2e-3
+    assert abs(n_of(ehl.solve_line_contact(*args, n_nodes=513)) - ref) > 3e-3
 
 
 def test_thick_film_load_exponent_from_the_secant():
@@ -150,17 +162,22 @@ def test_thick_film_load_exponent_from_the_secant():
     assert solver._fixed_node_exponent(one, np.linspace(0.9, 1.1, 5), 2) == pytest.approx(
         1.0, abs=1e-3
     )
-    # piezoviscous thick film (M 0.26, SRR 57): against a fit of 1025-node films over +-15 %
-    # of the load on one physical grid, the default n is within 0.006 and one 513-node
-    # Newton derivative more than 0.008 off
+    # piezoviscous thick films (M 0.26, SRR 57; M 0.03, U 1e-13, SRR 0): against fits of
+    # 1025-node films over +-15 % of the load on one physical grid, the default n (the
+    # secant) is within 0.003; at the second, one 513-node Newton derivative is more than
+    # 0.006 off (the pinned cavitation node's sawtooth)
     lub = ehl.load_lubricant()
-    w, r_, u, us = _dimensionless_point(0.264, 1.551e-12, 56.88, lub)
-    base = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=1025, extrapolate=False)
-    n_ref = solver._fixed_node_exponent(base, np.linspace(0.85, 1.15, 13), 3)
-    default = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub)
-    newton = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=513, extrapolate=False)
-    assert abs(-default.dh_c_dw * w / default.h_c - n_ref) < 0.006
-    assert abs(-newton.dh_c_dw * w / newton.h_c - n_ref) > 0.008
+    for point, newton_off in (((0.264, 1.551e-12, 56.88), None), ((0.03, 1e-13, 0.0), 0.006)):
+        w, r_, u, us = _dimensionless_point(*point, lub)
+        base = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=1025, extrapolate=False)
+        n_ref = solver._fixed_node_exponent(base, np.linspace(0.85, 1.15, 13), 3)
+        default = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub)
+        assert abs(-default.dh_c_dw * w / default.h_c - n_ref) < 0.003
+        if newton_off is not None:
+            newton = ehl.solve_line_contact(
+                w, r_, E_PRIME, u, us, lub, n_nodes=513, extrapolate=False
+            )
+            assert abs(-newton.dh_c_dw * w / newton.h_c - n_ref) > newton_off
 
 
 def test_auto_grid_follows_a_shear_thinned_film():

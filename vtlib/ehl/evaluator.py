@@ -33,34 +33,31 @@ The cells are solved by ``solve_line_contact`` with its defaults: the grid follo
 solved film (``n_nodes="auto"``), h_c and h_min are Richardson extrapolated to zero spacing
 and their load exponents extrapolated too, or taken from a secant in thick films (the
 solver's docstring), so a cell is within about 0.1 % of the grid-converged film. Measured
-against direct solves at random points inside the domain (``measure_error``; seeds 1, 7, 3,
-5 with 40, 80, 60, 60 points), h_c has a median error of 0.02-0.03 % and a worst of 0.27,
-0.32, 0.33 and 0.86 % (the last at M 0.55, U 4.9e-11, SRR 116, in the last cells of both the
-U and the SRR axis, where the cubic stencils use the extrapolated padding); the header of
-the committed table states its own check. Over the default 2000 r/min cycle the worst is
-0.2 % (notebook 03).
+against direct solves at random points inside the domain (``measure_error``; seeds 1 and 7,
+40 points each), h_c has a median error of 0.02-0.03 % and a worst of 0.26 and 0.32 %; the
+header of the committed table states its own check. Over the default 2000 r/min cycle the
+worst is 0.2 % (notebook 03).
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
 transition at M about 1-2.5, where h_c rises with load). Over the random points with
-|n| >= 0.1 the median is 0.16-0.22 % and the worst 1.7, 2.2, 3.2 and 6.8 % (the last at
-n = 0.12 in the last U cell); n is within 0.007-0.024 of the direct solve's (median
-0.0005-0.001). Over the 2000 r/min cycle (97 angles with |n| >= 0.1): median 0.8 %, worst
-5.4 % at flank angles where n is -0.12 to -0.20, within 0.82 % where n >= 0.3; the series
-stiffness of film and dry contact that the dynamics sees moves by 0.05 % at the median,
-0.9 % at worst. Against grid-converged load exponents (extrapolated fixed-node fits of 1025-
-and 2049-node films, ``benchmarks/ehl_load_exponent.py``) at the six half-degree flank angles
-where evaluator and direct solve differ most (n -0.12 to -0.21), the direct solve's K_oil is
-2-8 % off and the evaluator's 1.5-17 %: at the deepest point of the transition the 513-node
-solve and its 257-node partner are not in the asymptotic range for the load derivative, and
-the table adds its interpolation error along ln U.
+|n| >= 0.1 the median is 0.18-0.22 % and the worst 2.3 and 1.7 %; n is within 0.008-0.014 of
+the direct solve's (median 0.001). Over the 2000 r/min cycle (97 angles with |n| >= 0.1 on
+1-degree steps): median 0.8 %, worst 5 % at flank angles where n is about 0.1 or -0.18,
+within 0.83 % where n >= 0.3; the series stiffness of film and dry contact that the dynamics
+sees moves by 0.04 % at the median, 0.4 % at worst. Against grid-converged load exponents
+(extrapolated fixed-node fits of 1025- and 2049-node films, ``benchmarks/ehl_load_exponent.py``)
+at the six half-degree flank angles where evaluator and direct solve differ most, the direct
+solve's K_oil is within 0.1-0.8 % (2.4 % at one angle just below the solver's 1025-node band)
+and the evaluator's 1.3-5 %: the table's interpolation error, as n has a sharp dip along both
+ln M and ln U over the transition and one cell spans a factor 2.6 in U.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: about 111 CPU seconds of solves (2322 cells, the cheapest at
-about 15 ms with the warm start along M, the shear-thinned films at high U and SRR on 1025
-or 2049 nodes at up to 0.6 s), so under a minute on two idle cores (57 s measured); the
-header records the build's own.
+it runs on two processes: about 132 CPU seconds of solves (2322 cells, the cheapest at
+about 20 ms with the warm start along M, the transition's cells on 1025 nodes at about 0.1 s,
+the shear-thinned films at high U and SRR on 1025 or 2049 nodes at up to 0.6 s), 67 s on two
+idle cores (over the minute of the target); the header records the build's own.
 
 Outside the table:
 

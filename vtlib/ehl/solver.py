@@ -24,9 +24,13 @@ when that still suits the regime, from the previous solution's load tangent when
 changed, else from its pressure stretched with the pressure zone and interpolated onto the
 new grid; if that fails, a cold start, and then continuation in the pressure-viscosity
 coupling (ln eta scaled by t from 0 to 1). The load derivatives solve the Newton system at the
-solution, by iterative refinement on the last chord factorisation when it is still close; in
-thick films, where that derivative (one active set) is a sawtooth in the load, the load
-exponents come from a secant instead (``extrapolate`` below).
+solution, by iterative refinement on the last chord factorisation when it is still close:
+h_c's along nodes fixed in space (the discrete cavitation boundary, pinned to a node, then
+crosses a node only every ~12 % of the load, so the sawtooth it leaves in the derivative is
++-0.002 in the load exponent on 513 nodes, against +-0.013-0.025 on nodes fixed in Hertz
+units), h_min's and the warm-start tangent along nodes fixed in Hertz units (which follow the
+outlet constriction). In thick films, where that derivative (one active set) is still a
+sawtooth in the load, the load exponents come from a secant instead (``extrapolate`` below).
 
 The computational domain adapts to the regime: the inlet spans 3.5 + 12 to 24 sqrt(2 H_est)
 Hertz half-widths (tens of them in the rigid-isoviscous regime, a few at heavy load), the
@@ -67,6 +71,15 @@ DERIVATIVE_BLEND_H = (2.5, 4.0)
 # physical grid (Newton: up to 0.014), and the rigid-isoviscous n = 1 within 0.0007
 SECANT_STEP = 0.10
 MAX_AUTO_NODES = 2049
+# Moes's Hertzian films over which "auto" starts at TRANSITION_NODES: the deep part of the
+# piezoviscous-rigid transition, where the load exponent dips to about -0.2. There the
+# 257-node partner of a 513-node grid is not yet in the asymptotic range for the load
+# derivative: extrapolated, n is 0.003-0.010 off, against 0.0004-0.002 with 1025 + 513 nodes
+# (measured against the extrapolation of 1025- and 2049-node fixed-node fits,
+# _fixed_node_exponent, at flank angles of the default cycle and random transition points;
+# at H 2.36, M 1.2, n -0.136: 0.0061 against 0.0016). Above, DERIVATIVE_BLEND_H takes over
+TRANSITION_H = (0.85, 2.5)
+TRANSITION_NODES = 1025
 
 
 class EHLConvergenceError(RuntimeError):
@@ -226,10 +239,12 @@ class _System:
     def film(self, P, H0):
         return H0 + self.x2 + self.Kpi @ P[1:-1]
 
-    def evaluate(self, P, H0, jacobian=False):
-        """Reynolds residual A at interior nodes (and its pieces for the Jacobian)."""
+    def evaluate(self, P, H0, jacobian=False, H=None):
+        """Reynolds residual A at interior nodes (and its pieces for the Jacobian); ``H``: the
+        film of (P, H0) if the caller has it."""
         prob, dx = self.prob, self.dx
-        H = self.film(P, H0)
+        if H is None:
+            H = self.film(P, H0)
         if np.min(H) <= 0.0:
             return None
         rho, drho, leta, dleta = _props(P, prob)
@@ -586,23 +601,53 @@ def _newton(sysm, P, H0, tol, max_iter, plain=False, final_factor=True):
     return P, H0, it, True, m0, fac
 
 
-def _derivative_wrt_load(sysm, P, H0, w, args, fac):
-    """d(P, H0)/dw from the converged system: J dz = -dF/dw at fixed dimensionless z."""
+def _derivative_wrt_load(sysm, P, H0, w, args, fac, physical=False):
+    """d(P, H0)/dw from the converged system: J dz = -dF/dw.
+
+    Default: on nodes fixed in Hertz units (the tangent that predicts the next solve on the
+    same grid). ``physical``: on nodes fixed in space, i.e. X scaled by c = (w0/w)^(1/2)
+    as b ~ w^(1/2), with the kernel K(c dX) = c (K(dX) + dX ln c) and the load integral
+    c dX sum P. The discrete cavitation boundary, pinned to a node, moves across the nodes
+    far more slowly in space than in Hertz units, so the derivative along this path is
+    much closer to the smooth (grid-converged) one: a sawtooth of about +-0.002 in the load
+    exponent on 513 nodes in the piezoviscous-rigid transition, against +-0.013-0.025 on
+    Hertz-fixed nodes."""
     R, ep, ue, us, lub, squeeze = args
     dw = 1e-6 * w
+    KP = sysm.Kpi @ P[1:-1]
+    log_term = sysm.dx * float(np.sum(P[1:-1])) / math.pi
     out = []
     for ww in (w + dw, w - dw):
         b, p_h, lam, sig, S = _dimensionless(ww, R, ep, ue, us, lub, squeeze)
         prob = _Problem(lam=lam, sig=sig, S=S, p_h=p_h, lub=lub, t=1.0)
-        sp = _System(sysm.X, sysm.K, prob, sysm.Kpi)
-        out.append(sp.evaluate(P, H0)["A"])
+        if physical:
+            # the film on the scaled nodes: Kpi(c dX) P = c (Kpi P - ln c dX sum P / pi)
+            c = math.sqrt(w / ww)
+            sp = _System(sysm.X * c, None, prob, sysm.Kpi)
+            H = H0 + sp.x2 + c * (KP - math.log(c) * log_term)
+        else:
+            sp = _System(sysm.X, sysm.K, prob, sysm.Kpi)
+            H = H0 + sp.x2 + KP
+        out.append(sp.evaluate(P, H0, H=H)["A"])
     dA_dw = (out[0] - out[1]) / (2 * dw)
     free = fac["free"]
-    rhs = np.append(-dA_dw[free], 0.0)  # the load equation has no explicit w dependence
+    # the load equation c dX sum P = pi/2: d/dw of its left side at fixed P is -pi/(4 w)
+    # on the physical path, nothing on Hertz-fixed nodes
+    rhs = np.append(-dA_dw[free], 0.25 * math.pi / w if physical else 0.0)
     sol = _solve_at_solution(sysm, fac, rhs, P, H0)
     dP = np.zeros(sysm.n)
     dP[1:-1][free] = sol[:-1]
     return dP, float(sol[-1])
+
+
+def _film_derivative(sysm, P, dP, dH0, w, physical):
+    """dH/dw at the nodes for d(P, H0)/dw from :func:`_derivative_wrt_load` (same path)."""
+    K = sysm.K
+    dH = dH0 - (K @ dP) / math.pi
+    if physical:
+        # H = H0 + (c X)^2/2 - K(c dX) P / pi, dc/dw = -1/(2 w) at c = 1, dX sum P = pi/2
+        dH += ((K @ P) / math.pi + 0.5 - sysm.X**2) / (2.0 * w)
+    return dH
 
 
 def _solve_at_solution(sysm, fac, rhs, P, H0):
@@ -731,7 +776,9 @@ def solve_line_contact(
         their grid error is second order (through the piezoviscous-rigid transition; in
         thicker films, Moes's Hertzian film above ``DERIVATIVE_BLEND_H``, the load exponents
         come from a secant of two solves at +-``SECANT_STEP`` of the load on the fine grid's
-        physical nodes, blended in between), and the
+        physical nodes, blended in between; in the deepest part of the transition,
+        Moes's Hertzian film within ``TRANSITION_H``, ``"auto"`` starts at 1025 nodes, as the
+        257-node partner of 513 is not yet in the asymptotic range for the derivative), and the
         lambda ratio from that h_min. x, p, h, p_max, traction and the approach are those of
         the ``n_nodes`` grid. ``grid_correction`` records the change of h_c. Not applied with
         ``method="plain"``, below 2 * 65 - 1 nodes, or when the coarse solve fails.
@@ -787,6 +834,10 @@ def solve_line_contact(
     ue = V.finite("entrainment_velocity", entrainment_velocity, "m/s")
     lub = _default_lubricant(lubricant)
     n0 = MIN_AUTO_NODES if ue == 0.0 else nodes_needed(load_per_length, radius, e_prime, ue, lub)
+    if ue != 0.0 and extrapolate:
+        h_est = _moes_hc_hertzian(*moes_groups(load_per_length, radius, e_prime, ue, lub))
+        if TRANSITION_H[0] <= h_est <= TRANSITION_H[1]:
+            n0 = max(n0, TRANSITION_NODES)
     n = n0
     st = previous._state if previous is not None else None
     if st is not None and st.get("refined") and st["n"] > n:
@@ -822,10 +873,13 @@ def _film_nodes(res):
 def _solve_extrapolated(extrapolate, **kw):
     """One solve (``kw``: the arguments of :func:`_solve`) and, with ``extrapolate``, its
     Richardson partner on every other node."""
-    fine = _solve(**kw)
     n_nodes, previous = kw["n_nodes"], kw["previous"]
     if not extrapolate or kw["method"] == "plain" or n_nodes < 2 * MIN_NODES - 1:
-        return fine
+        return _solve(**kw)
+    # where the secant alone gives the exponents, the fine grid's film derivative is not used
+    fine = _solve(
+        **dict(kw, _derivatives="tangent" if _a_priori_secant_weight(kw) >= 1.0 else True)
+    )
     s = _secant_weight(fine)
     st = fine._state
     X = st["X"]
@@ -906,6 +960,38 @@ def _solve_extrapolated(extrapolate, **kw):
     )
 
 
+def _on_physical_nodes(base, load_ratio, extrapolate, derivatives=True):
+    """``base`` solved again at the load w ``load_ratio`` on the same physical nodes, started
+    from its pressure; with ``extrapolate``, with its Richardson partner as in the default
+    solve (the load increment of :func:`oil_film_stiffness` for h_c, the fits of
+    :func:`_fixed_node_exponent`)."""
+    st = base._state
+    X = st["X"]
+    R, ep, ue, us, squeeze, lub = st["kinematics"]
+    grid = _physical_grid(X, load_ratio)
+    kw = dict(
+        load_per_length=base.load_per_length * load_ratio,
+        radius=R,
+        e_prime=ep,
+        entrainment_velocity=ue,
+        sliding_velocity=us,
+        lubricant=lub,
+        n_nodes=X.size,
+        previous=None,
+        squeeze=squeeze,
+        roughness=None,
+        reference_depth=base.reference_depth,
+        tol=1e-9,
+        max_iter=60,
+        method="newton",
+        _grid=grid,
+        _warm=(_pressure_on(grid[0], X, st["P"]), st["H0"]),
+    )
+    if extrapolate:
+        return _solve_extrapolated(True, **kw)
+    return _solve(**kw, _derivatives=derivatives)
+
+
 def _fixed_node_exponent(base, factors, degree):
     """Load exponent n = -d ln h_c/d ln w of ``base`` (a solve on one grid, not extrapolated)
     from a polynomial fit (``degree``) of ln h_c against ln f over solves at the loads
@@ -913,34 +999,10 @@ def _fixed_node_exponent(base, factors, degree):
     pressure. The fit runs through the discrete film across several teeth of the
     pinned-cavitation-node sawtooth and averages it out: a grid-convergence reference for
     checks and audits (``benchmarks/ehl_load_exponent.py``), about ``len(factors)`` solves."""
-    st = base._state
-    X = st["X"]
-    R, ep, ue, us, squeeze, lub = st["kinematics"]
-    w = base.load_per_length
-    log_h = []
-    for f in factors:
-        grid = _physical_grid(X, f)
-        P0 = _pressure_on(grid[0], X, st["P"])
-        r = _solve(
-            load_per_length=w * f,
-            radius=R,
-            e_prime=ep,
-            entrainment_velocity=ue,
-            sliding_velocity=us,
-            lubricant=lub,
-            n_nodes=X.size,
-            previous=None,
-            squeeze=squeeze,
-            roughness=None,
-            reference_depth=None,
-            tol=1e-9,
-            max_iter=60,
-            method="newton",
-            _grid=grid,
-            _warm=(P0, st["H0"]),
-            _derivatives=False,
-        )
-        log_h.append(math.log(r.h_c))
+    log_h = [
+        math.log(_on_physical_nodes(base, f, extrapolate=False, derivatives=False).h_c)
+        for f in factors
+    ]
     return float(-np.polyfit(np.log(factors), log_h, degree)[-2])
 
 
@@ -952,6 +1014,18 @@ def _secant_weight(fine):
         return 0.0
     lo, hi = DERIVATIVE_BLEND_H
     return min(1.0, max(0.0, (_moes_hc_hertzian(fine.moes_M, fine.moes_L) - lo) / (hi - lo)))
+
+
+def _a_priori_secant_weight(kw):
+    """:func:`_secant_weight` from the arguments of :func:`_solve` (0 where they are not
+    valid: the solve raises)."""
+    w, R, ep = kw["load_per_length"], kw["radius"], kw["e_prime"]
+    ue = kw["entrainment_velocity"]
+    if not (w > 0.0 and R > 0.0 and ep > 0.0 and ue != 0.0 and math.isfinite(ue)):
+        return 0.0
+    lo, hi = DERIVATIVE_BLEND_H
+    h = _moes_hc_hertzian(*moes_groups(w, R, ep, ue, _default_lubricant(kw["lubricant"])))
+    return min(1.0, max(0.0, (h - lo) / (hi - lo)))
 
 
 def _secant_exponents(fine, kw):
@@ -1186,10 +1260,24 @@ def _solve(
 
     # derivatives with respect to the load from the converged Newton system
     if fac is not None and _derivatives:
-        dP, dH0 = _derivative_wrt_load(sysm, P, H0, w, (R, ep, ue, us, lub, squeeze), fac)
-        dH = dH0 - (K @ dP) / math.pi
+        args = (R, ep, ue, us, lub, squeeze)
+        # two paths: nodes fixed in Hertz units (the tangent that predicts the next solve on
+        # this grid: warm starts, the secant's solves) and nodes fixed in space. h_c's node
+        # (x = 0) is on both; along the physical path the discrete cavitation boundary moves
+        # across the nodes far more slowly, so h_c's derivative is taken there. h_min's
+        # vertex, the outlet constriction, stays nearly fixed in Hertz units and sweeps
+        # across physical nodes, so its derivative is taken on the Hertz path (at M 2.8 the
+        # physical path leaves its exponent 6 % low, the Hertz path 1.5 % high, against
+        # fixed-node fits). "tangent": the Hertz path alone (thick films, where the secant
+        # gives the exponents)
+        dP, dH0 = _derivative_wrt_load(sysm, P, H0, w, args, fac)
+        dH = _film_derivative(sysm, P, dP, dH0, w, False)
+        dH_c = dH
+        if _derivatives != "tangent":
+            dPs, dH0s = _derivative_wrt_load(sysm, P, H0, w, args, fac, physical=True)
+            dH_c = _film_derivative(sysm, P, dPs, dH0s, w, True)
         db2R_dw = scale_h / w  # b^2/R is proportional to w
-        dHc = float(np.interp(0.0, X, dH))
+        dHc = float(np.interp(0.0, X, dH_c))
         dh_c_dw = scale_h * dHc + Hc * db2R_dw
         dh_min_dw = scale_h * _at_vertex(dH, imin, tmin) + Hmin * db2R_dw
         # total approach delta = -h0(d) = -(b^2/R)(H0 + 0.5 ln(b/d)); d(ln b)/dw = 1/(2w)

@@ -16,16 +16,21 @@ reported as computed, never clipped.
 The derivative comes from the solver (``route="newton"``: the implicit function theorem on
 the converged Newton system, Richardson extrapolated; in thick films, Moes's H above about
 2.5, a secant of two solves at +-10 % of the load, see ``solve_line_contact``) or from two
-solves at w (1 +- eps) (``route="increment"``). They agree within 0.1 % in elastic films
-(tests). In thick films a small increment measures the local slope of the discrete film,
-which carries the sawtooth of the pinned cavitation node: at eps = 1e-3 it can be 2-4 % off
-the solver's value, at eps = 0.1 within 1 % (tests).
+solves at w (1 +- eps) (``route="increment"``). The increments follow the Newton route's
+path: for h_c on the base solution's nodes fixed in space (with its Richardson partner, except
+in the thick films of the secant), for h_min and the approach on its grid in Hertz units
+(``solve_line_contact`` says why). They agree within 0.1 % in elastic films (tests). In thick
+films a small increment measures the local slope of the discrete film, which carries the
+sawtooth of the pinned cavitation node: at eps = 1e-3 it can be a few % off the solver's
+value; at eps = 0.1 it is the secant's construction (tests).
 """
 
 from __future__ import annotations
 
+import math
+
 from vtlib import _validate as V
-from vtlib.ehl.solver import solve_line_contact
+from vtlib.ehl.solver import _on_physical_nodes, _secant_weight, solve_line_contact
 
 DEFINITIONS = ("central", "minimum", "approach")
 
@@ -75,11 +80,20 @@ def oil_film_stiffness(
         return -L / d[definition]
     w = V.positive("load_per_length", load_per_length, "N/m")
     base = result or solve_line_contact(w, *args, n_nodes=n_nodes, **solver_kw)
-    n = base._state["n"]  # both increments on the base solution's grid
-    rp = solve_line_contact(w * (1 + eps), *args, n_nodes=n, previous=base, **solver_kw)
-    rm = solve_line_contact(w * (1 - eps), *args, n_nodes=n, previous=base, **solver_kw)
-    if rp._state["X"] is not rm._state["X"]:
-        raise RuntimeError("load increment changed the grid; use a smaller eps")
+    if definition == "central":
+        # on the base's nodes fixed in space, the path of the Newton route's dh_c/dw, and with
+        # its Richardson partner where the Newton route extrapolates (not in the thick films
+        # of the secant, which is taken on the fine grid)
+        pair = math.isfinite(base.grid_correction) and _secant_weight(base) < 1.0
+        rp = _on_physical_nodes(base, 1 + eps, extrapolate=pair)
+        rm = _on_physical_nodes(base, 1 - eps, extrapolate=pair)
+    else:
+        # on the base's grid in Hertz units, the path of dh_min/dw and of the approach
+        n = base._state["n"]
+        rp = solve_line_contact(w * (1 + eps), *args, n_nodes=n, previous=base, **solver_kw)
+        rm = solve_line_contact(w * (1 - eps), *args, n_nodes=n, previous=base, **solver_kw)
+        if rp._state["X"] is not rm._state["X"]:
+            raise RuntimeError("load increment changed the grid; use a smaller eps")
 
     def q(r):
         from vtlib.ehl.solver import approach
