@@ -99,6 +99,73 @@ def test_evaluator_is_smooth_across_the_refined_segment_ends(ev):
         assert hi.dh_c_dw == pytest.approx(lo.dh_c_dw, rel=1e-6)
 
 
+def test_refined_u_axis_nodes_and_stencil():
+    from vtlib.ehl.evaluator import _stencil_weights, axis_nodes
+
+    ax = {"U": [3e-14, 6e-11, 9], "U refine": [1.3416407865e-12, 6e-11, 2]}
+    u = axis_nodes(ax, "U")
+    assert u.size == 9 + 4  # the last four cells halved
+    d = np.diff(np.log(u))
+    coarse = math.log(2000.0) / 8
+    assert np.allclose(d[:4], coarse) and np.allclose(d[4:], coarse / 2)
+    with pytest.raises(ValueError, match="U refine"):
+        axis_nodes({"U": [3e-14, 6e-11, 9], "U refine": [1e-12, 6e-11, 2]}, "U")
+    # the cubic Hermite of three-point slopes reproduces a quadratic on the non-uniform
+    # axis, across the change of spacing too (padding: the quadratic's own values beyond)
+    x = np.log(u)
+    xp = np.concatenate([[2 * x[0] - x[1]], x, [2 * x[-1] - x[-2]]])
+
+    def f(v):
+        return 0.3 * v * v - 2.0 * v + 1.0
+
+    for j, C in enumerate(_stencil_weights(x)):
+        vals = f(xp[j : j + 4])
+        f0, s0, f1, s1 = (np.dot(row, vals) for row in C)
+        h = x[j + 1] - x[j]
+        for t in (0.25, 0.5, 0.8):
+            hermite = (
+                (2 * t**3 - 3 * t**2 + 1) * f0
+                + (t**3 - 2 * t**2 + t) * s0
+                + (-2 * t**3 + 3 * t**2) * f1
+                + (t**3 - t**2) * s1
+            )
+            assert hermite == pytest.approx(f(x[j] + t * h), abs=1e-10)
+
+
+def test_evaluator_is_smooth_across_the_refined_u_segment_end(ev):
+    # h_c and dh_c/dw are continuous where the U spacing changes (the Hermite cells on either
+    # side share the node's value and its three-point slope)
+    ax = ev.header["axes"]
+    lub, ep = ev.lubricant, ev.e_prime
+    R, M, srr = 0.02, 1.6, 0.8
+    U = ax["U refine"][0]
+    w = M * math.sqrt(2 * U) * ep * R
+    lo, hi = (
+        ev.evaluate(w, R, U * (1 + e) * ep * R / lub.eta0, srr * U * (1 + e) * ep * R / lub.eta0)
+        for e in (-1e-9, 1e-9)
+    )
+    assert hi.h_c == pytest.approx(lo.h_c, rel=1e-7)
+    assert hi.dh_c_dw == pytest.approx(lo.dh_c_dw, rel=1e-6)
+
+
+def test_u_refine_cells_outside_the_m_band_are_filled_along_u():
+    from vtlib.ehl.evaluator import _catmull_rom, _fill_along_u
+
+    # a field quadratic in ln U on the coarse nodes: the filled nodes of the refined axis
+    # take the coarse Catmull-Rom interpolant, which reproduces it
+    lc = np.linspace(0.0, 4.0, 5)
+    ln_u = np.sort(np.concatenate([lc, [2.5, 3.5]]))
+    coarse = [int(np.argmin(abs(ln_u - v))) for v in lc]
+    t = np.empty((1, 2, ln_u.size, 1))
+    t[...] = (ln_u**2 - ln_u)[None, None, :, None]
+    t[0, 1, [3, 5], 0] = np.nan
+    want = t[0, 0, :, 0].copy()
+    _fill_along_u(t, ln_u, coarse)
+    assert np.allclose(t[0, 1, :, 0], want, atol=1e-12)
+    assert np.allclose(t[0, 0, :, 0], want)  # solved cells untouched
+    assert sum(_catmull_rom(0.3)[0]) == pytest.approx(1.0)
+
+
 def test_evaluator_rigid_isoviscous_continuation(ev):
     # below the table's load range h ~ 1/w exactly, K_oil = w L/h
     s1 = ev.evaluate(1.0, 0.05, 10.0, 0.0)

@@ -5,19 +5,24 @@ the line-contact solution depends on three dimensionless numbers: Moes's load nu
 M = W' U_sum^(-1/2), the speed number U = eta0 |u_e|/(E' R) (mean speed) and the
 slide-to-roll ratio SRR = |u_s|/|u_e| (the Eyring parameter eta0 u_s R/(tau0 b^2) follows
 from them and the oil). The table holds, on a grid of (ln M, ln U, ln(1 + SRR)) that is
-uniform in ln U and ln(1 + SRR) and in ln M, except that the M cells over the
+uniform in ln(1 + SRR) and piecewise uniform in ln M and ln U: the M cells over the
 piezoviscous-rigid transition (M 0.56-5.6, ``M_REFINE``) are divided into four (there the load
 exponent runs from about 0.6 through negative values and back to the elastic 0.1-0.2 within
-one coarse cell):
+one coarse cell), and the U cells above U 1.3e-12 (``U_REFINE``) into two (there the dip of
+the load exponent deepens with U and is sharp along ln U too). The lines of the added U nodes
+are solved over M 0.18-18 (``U_REFINE_M_BAND``); outside it their cells are the Catmull-Rom
+interpolant of the coarse U nodes:
 
 - g = ln(h_c / h_c,Moes) (Moes's formula with this oil's L divides out most of the variation),
 - n = -d ln h_c / d ln w from the converged Newton system (kept for checks),
 - ln(h_min / h_c), ln(p_max / p_H), and the traction coefficient T/w.
 
 Interpolation: g tricubically, by cubic Hermite along ln M with the nodal slopes
-dg/d ln M = -n - d ln H_Moes/d ln M from the stored n, and Catmull-Rom along ln U and
-ln(1 + SRR) (C1; those faces are padded by one quadratically extrapolated layer, so edge cells
-use second-order one-sided slopes); the other fields trilinearly. The load derivative is the
+dg/d ln M = -n - d ln H_Moes/d ln M from the stored n, by cubic Hermite along ln U with
+three-point (non-uniform central) slopes, Catmull-Rom where the spacing is uniform, and
+Catmull-Rom along ln(1 + SRR) (C1; the U and SRR faces are padded by one quadratically
+extrapolated layer, so edge cells use second-order one-sided slopes); the other fields
+trilinearly. The load derivative is the
 derivative of the same h_c interpolant,
 d ln h_c/d ln w = d ln H_Moes/d ln M + dg/d ln M (M is proportional to w at fixed R, u_e, u_s;
 U and SRR do not depend on w), so dh_c_dw is consistent with h_c (the dynamics uses it as the
@@ -34,30 +39,33 @@ solved film (``n_nodes="auto"``), h_c and h_min are Richardson extrapolated to z
 and their load exponents extrapolated too, or taken from a secant in thick films (the
 solver's docstring), so a cell is within about 0.1 % of the grid-converged film. Measured
 against direct solves at random points inside the domain (``measure_error``; seeds 1 and 7,
-40 points each), h_c has a median error of 0.02-0.03 % and a worst of 0.26 and 0.32 %; the
+40 points each), h_c has a median error of 0.015-0.035 % and a worst of 0.44 and 0.32 %; the
 header of the committed table states its own check. Over the default 2000 r/min cycle the
 worst is 0.2 % (notebook 03).
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
 transition at M about 1-2.5, where h_c rises with load). Over the random points with
-|n| >= 0.1 the median is 0.18-0.22 % and the worst 2.3 and 1.7 %; n is within 0.008-0.014 of
+|n| >= 0.1 the median is 0.16-0.22 % and the worst 2.3 and 2.0 %; n is within 0.009-0.013 of
 the direct solve's (median 0.001). Over the 2000 r/min cycle (97 angles with |n| >= 0.1 on
-1-degree steps): median 0.8 %, worst 5 % at flank angles where n is about 0.1 or -0.18,
-within 0.83 % where n >= 0.3; the series stiffness of film and dry contact that the dynamics
-sees moves by 0.04 % at the median, 0.4 % at worst. Against grid-converged load exponents
+1-degree steps): median 0.55 %, worst 2 % at flank angles where n is -0.12 to -0.19, within
+0.84 % where n >= 0.3; the series stiffness of film and dry contact that the dynamics sees
+moves by 0.03 % at the median, 0.4 % at worst. Against grid-converged load exponents
 (extrapolated fixed-node fits of 1025- and 2049-node films, ``benchmarks/ehl_load_exponent.py``)
-at the six half-degree flank angles where evaluator and direct solve differ most, the direct
-solve's K_oil is within 0.1-0.8 % (2.4 % at one angle just below the solver's 1025-node band)
-and the evaluator's 1.3-5 %: the table's interpolation error, as n has a sharp dip along both
-ln M and ln U over the transition and one cell spans a factor 2.6 in U.
+at the eight half-degree flank angles where evaluator and direct solve differ most, the
+direct solve's K_oil is within 0.1-0.7 % (2.1 % at four angles where n is -0.12) and the
+evaluator's within 0.5-2.4 %. Before the U axis was refined the evaluator was up to 5 % off
+there (one coarse U cell spans a factor 2.6 in U, and n has a sharp dip along ln U at
+fixed M).
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: about 132 CPU seconds of solves (2322 cells, the cheapest at
-about 20 ms with the warm start along M, the transition's cells on 1025 nodes at about 0.1 s,
-the shear-thinned films at high U and SRR on 1025 or 2049 nodes at up to 0.6 s), 67 s on two
-idle cores (over the minute of the target); the header records the build's own.
+it runs on two processes: about 177 CPU seconds of solves (117 lines of 29 cells, the
+cheapest at about 20 ms with the warm start along M, the transition's cells on 1025 nodes at
+about 0.1 s, the shear-thinned films at high U and SRR on 1025 or 2049 nodes at up to 0.6 s),
+93 s on two idle cores: over the minute of the target, the cost of the 1025-node transition
+cells and the refined U axis that bring K_oil to the figures above. The header records the
+build's own.
 
 Outside the table:
 
@@ -98,6 +106,15 @@ M_RANGE = (0.01, 100.0, 17)
 # through negative values and back to the elastic 0.1-0.2 within one cell of M_RANGE
 M_REFINE = (10**-0.25, 10**0.75, 4)
 U_RANGE = (3e-14, 6e-11, 9)
+# the U cells between these two nodes are divided into this many: over the transition the dip
+# of the load exponent (n down to about -0.2 at M 1.3-1.9) deepens with U from about 1e-12 and
+# is sharp along ln U at fixed M (-0.15, -0.18, -0.11 over one cell, a factor 2.6 in U), too
+# sharp for Catmull-Rom on the coarse cells (0.007 in n, 4 % in K_oil, at a flank angle)
+U_REFINE = (U_RANGE[0] * (U_RANGE[1] / U_RANGE[0]) ** 0.5, U_RANGE[1], 2)
+# the M range over which the lines of the added U nodes are solved (the transition band of
+# M_REFINE and two coarse M cells either side); elsewhere, where n varies smoothly along U,
+# their cells are the Catmull-Rom interpolant of the coarse U nodes (_fill_along_u)
+U_REFINE_M_BAND = (10**-0.75, 10**1.25)
 SRR_RANGE = (0.0, 200.0, 9)
 # cells whose Hertz pressure exceeds this are not solved (the default case reaches 0.9 GPa):
 # they continue the last solved cell along M (g linearly in ln M); evaluate() flags them
@@ -108,8 +125,9 @@ FALLBACK_NODES = 2049
 TABLE_NODES = "auto"  # the solver's grid choice, with Richardson extrapolation
 INTERPOLATION = (
     "log_hc_ratio: cubic Hermite along ln M (nodal slopes from n_c, the Newton system's load "
-    "exponent) x Catmull-Rom along ln U and ln(1 + SRR); dh_c/dw from the derivative of the "
-    "same interpolant; trilinear for log_hmin_ratio, log_pmax_ratio, traction_coefficient"
+    "exponent) x cubic Hermite along ln U (three-point slopes; Catmull-Rom where uniform) x "
+    "Catmull-Rom along ln(1 + SRR); dh_c/dw from the derivative of the same interpolant; "
+    "trilinear for log_hmin_ratio, log_pmax_ratio, traction_coefficient"
 )
 FIELDS = ("log_hc_ratio", "n_c", "log_hmin_ratio", "log_pmax_ratio", "traction_coefficient")
 
@@ -190,21 +208,20 @@ class FilmEvaluator:
         self.e_prime = float(header["e_prime"])
         self.entrainment_floor = V.positive("entrainment_floor", entrainment_floor, "m/s")
         ax = header["axes"]
-        lnm = np.log(m_nodes(ax))
-        self._x0 = [float(lnm[0]), math.log(ax["U"][0]), 0.0]
-        self._n = [lnm.size, ax["U"][2], ax["SRR"][2]]
+        lnm = np.log(axis_nodes(ax, "M"))
+        lnu = np.log(axis_nodes(ax, "U"))
+        self._x0 = [float(lnm[0]), float(lnu[0]), 0.0]
+        self._n = [lnm.size, lnu.size, ax["SRR"][2]]
         self._dx = [
             (math.log(ax["M"][1]) - self._x0[0]) / (ax["M"][2] - 1),
-            (math.log(ax["U"][1]) - self._x0[1]) / (self._n[1] - 1),
+            (math.log(ax["U"][1]) - self._x0[1]) / (ax["U"][2] - 1),
             math.log1p(ax["SRR"][1]) / (self._n[2] - 1),
         ]
-        # the M coordinate has up to three uniform segments: coarse, refined, coarse
-        ref = ax.get("M refine")
-        k = 1 if ref is None else int(ref[2])
-        ia = lnm.size - 1 if ref is None else int(np.argmin(np.abs(lnm - math.log(ref[0]))))
-        ib = lnm.size - 1 if ref is None else int(np.argmin(np.abs(lnm - math.log(ref[1]))))
-        self._m_seg = (float(lnm[ia]), float(lnm[ib]), ia, ib, self._dx[0] / k)
+        # the M and U coordinates have up to three uniform segments: coarse, refined, coarse
+        self._m_seg = _segments(lnm, ax, "M", self._dx[0])
+        self._u_seg = _segments(lnu, ax, "U", self._dx[1])
         self._m_width = np.diff(lnm).tolist()
+        self._u_stencil = [(m[1], m[3]) for m in _stencil_weights(lnu)]
         t = np.asarray(table, dtype=float)
         if t.shape != (len(FIELDS), *self._n) or min(self._n) < 3:
             raise ValueError(
@@ -224,7 +241,7 @@ class FilmEvaluator:
         for i in range(self._n[0]):
             M = math.exp(lnm[i])
             for j in range(self._n[1]):
-                L = self._G * (2.0 * math.exp(self._x0[1] + j * self._dx[1])) ** 0.25
+                L = self._G * (2.0 * math.exp(lnu[j])) ** 0.25
                 dln_moes[i, j] = _dln_moes(M, L)
         slope = -t[1] - dln_moes[:, :, None]
         g = _pad(t[0], axes=(1, 2))
@@ -283,14 +300,26 @@ class FilmEvaluator:
 
     def _cubic_g(self, idx, frac):
         """g and dg/d ln M: cubic Hermite along M with the nodal slopes from the Newton
-        system's load exponent, Catmull-Rom along U and SRR (padded)."""
+        system's load exponent; along U the cubic Hermite of three-point slopes (Catmull-Rom
+        where the spacing is uniform), Catmull-Rom along SRR (both padded)."""
         t = frac[0]
         width = self._m_width[idx[0]]
         t2 = t * t
         t3 = t2 * t
         h = (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + t, -2.0 * t3 + 3.0 * t2, t3 - t2)
         dh = (6.0 * t2 - 6.0 * t, 3.0 * t2 - 4.0 * t + 1.0, 6.0 * t - 6.0 * t2, 3.0 * t2 - 2.0 * t)
-        b, _ = _catmull_rom(frac[1])
+        u = frac[1]
+        u2 = u * u
+        u3 = u2 * u
+        hu = (2.0 * u3 - 3.0 * u2 + 1.0, u3 - 2.0 * u2 + u, -2.0 * u3 + 3.0 * u2, u3 - u2)
+        # the value rows of the stencil matrix are unit vectors: only the slope rows enter
+        (a0, a1, a2, _), (_, d1, d2, d3) = self._u_stencil[idx[1]]
+        b = (
+            hu[1] * a0,
+            hu[0] + hu[1] * a1 + hu[3] * d1,
+            hu[1] * a2 + hu[2] + hu[3] * d2,
+            hu[3] * d3,
+        )
         w0, w1, w2, w3 = _catmull_rom(frac[2])[0]
         c0, c1 = self._c0, self._c1
         g, sg = self._g, self._sg
@@ -334,14 +363,7 @@ class FilmEvaluator:
         M = wp / math.sqrt(2.0 * U)
         L = self._G * (2.0 * U) ** 0.25
         srr = us / u
-        lm = math.log(M)
-        ca, cb, ia, ib, dfine = self._m_seg
-        if lm <= ca:
-            cm = (lm - self._x0[0]) / self._dx[0]
-        elif lm <= cb:
-            cm = ia + (lm - ca) / dfine
-        else:
-            cm = ib + (lm - cb) / self._dx[0]
+        cm = _coordinate(math.log(M), self._x0[0], self._dx[0], self._m_seg)
         rigid = cm < 0.0
         M_eval = M
         if rigid:
@@ -349,7 +371,7 @@ class FilmEvaluator:
             flags.append("rigid-isoviscous")
         c = (
             max(cm, 0.0),
-            (math.log(U) - self._x0[1]) / self._dx[1],
+            _coordinate(math.log(U), self._x0[1], self._dx[1], self._u_seg),
             math.log1p(srr) / self._dx[2],
         )
         idx, frac, out = self._cells(c)
@@ -427,12 +449,13 @@ def _hertz_pressure(M, U, ep):
     return ep * math.sqrt(M * math.sqrt(2.0 * U) / (2.0 * math.pi))
 
 
-def m_nodes(ax):
-    """The M nodes of table axes ``ax`` (the header's "axes"): uniform in ln M, with the
-    cells between the two nodes of ``ax["M refine"]`` (if given) divided into its count."""
-    lo, hi, n = ax["M"]
+def axis_nodes(ax, key):
+    """The nodes of table axis ``key`` ("M" or "U") of axes ``ax`` (the header's "axes"):
+    uniform in the log, with the cells between the two nodes of ``ax[key + " refine"]`` (if
+    given) divided into its count."""
+    lo, hi, n = ax[key]
     c = np.linspace(math.log(lo), math.log(hi), int(n))
-    ref = ax.get("M refine")
+    ref = ax.get(f"{key} refine")
     if ref is None:
         return np.exp(c)
     ia, ib = (int(np.argmin(np.abs(c - math.log(v)))) for v in ref[:2])
@@ -441,11 +464,59 @@ def m_nodes(ax):
         math.isclose(math.exp(c[i]), v, rel_tol=1e-6) for i, v in ((ia, ref[0]), (ib, ref[1]))
     ):
         raise ValueError(
-            f"M refine {ref} must name two nodes of the M axis {ax['M']} (ascending) and a "
-            "count >= 1"
+            f"{key} refine {ref} must name two nodes of the {key} axis {ax[key]} (ascending) "
+            "and a count >= 1"
         )
     mid = np.linspace(c[ia], c[ib], (ib - ia) * k + 1)
     return np.exp(np.concatenate([c[:ia], mid, c[ib + 1 :]]))
+
+
+def m_nodes(ax):
+    """The M nodes of table axes ``ax`` (:func:`axis_nodes`)."""
+    return axis_nodes(ax, "M")
+
+
+def _segments(ln_nodes, ax, key, coarse):
+    """(first refined log node, last, their indices, refined spacing) of a piecewise-uniform
+    axis: coarse, refined, coarse."""
+    ref = ax.get(f"{key} refine")
+    last = ln_nodes.size - 1
+    k = 1 if ref is None else int(ref[2])
+    ia = last if ref is None else int(np.argmin(np.abs(ln_nodes - math.log(ref[0]))))
+    ib = last if ref is None else int(np.argmin(np.abs(ln_nodes - math.log(ref[1]))))
+    return (float(ln_nodes[ia]), float(ln_nodes[ib]), ia, ib, coarse / k)
+
+
+def _coordinate(x, x0, coarse, seg):
+    """Fractional node index of log value ``x`` on a piecewise-uniform axis."""
+    ca, cb, ia, ib, fine = seg
+    if x <= ca:
+        return (x - x0) / coarse
+    if x <= cb:
+        return ia + (x - ca) / fine
+    return ib + (x - cb) / coarse
+
+
+def _stencil_weights(ln_nodes):
+    """Per cell j of a (possibly non-uniform) axis, the 4 x 4 matrix that maps the stencil
+    values f_(j-1..j+2) to (f_j, h m_j, f_(j+1), h m_(j+1)) of the cubic Hermite on the cell
+    (width h), with the slopes m of the three-point (non-uniform central) difference, exact
+    for quadratics; on a uniform axis this is Catmull-Rom. The stencil at the faces uses the
+    padding layer of :func:`_pad`, placed one end-cell width beyond the last node."""
+    x = np.asarray(ln_nodes, dtype=float)
+    x = np.concatenate([[2 * x[0] - x[1]], x, [2 * x[-1] - x[-2]]])
+    out = []
+    for j in range(1, x.size - 2):
+        a, c, d = x[j] - x[j - 1], x[j + 1] - x[j], x[j + 2] - x[j + 1]
+        out.append(
+            (
+                (0.0, 1.0, 0.0, 0.0),
+                (-c * c / a / (a + c), (c * c / a - a) / (a + c), a / (a + c), 0.0),
+                (0.0, 0.0, 1.0, 0.0),
+                (0.0, -d / (c + d), (d - c * c / d) / (c + d), c * c / d / (c + d)),
+            )
+        )
+    return out
 
 
 def _solve_point(M, U, srr, lub, ep, R=0.02, n_nodes=TABLE_NODES, previous=None):
@@ -470,14 +541,15 @@ def _build_line(args):
 
     Cells above P_CAP (and cells that do not converge) continue the last solved one: the
     other fields are repeated, g is extended linearly in ln M with its slope there, so the
-    cubic interpolant stays smooth up to the cap. Returns (values (n_fields, n_M), cells
-    solved on the fallback grid, cells not converged, CPU seconds, grid sizes used).
+    cubic interpolant stays smooth up to the cap. Only the cells where ``solve`` is true are
+    solved, the others left NaN. Returns (values (n_fields, n_M), cells solved on the
+    fallback grid, cells not converged, CPU seconds, grid sizes used).
     """
-    Ms, U, srr, lub, ep, n_nodes = args
+    Ms, U, srr, lub, ep, n_nodes, solve = args
     grids = []
     cpu = time.process_time()
     L = lub.alpha * ep * (2.0 * U) ** 0.25
-    vals = np.empty((len(FIELDS), len(Ms)))
+    vals = np.full((len(FIELDS), len(Ms)), np.nan)
     fine, failed = [], []
     prev = None
 
@@ -487,7 +559,10 @@ def _build_line(args):
         vals[0, i] = vals[0, i - 1] + slope * math.log(Ms[i] / Ms[i - 1])
 
     for i, M in enumerate(Ms):
-        if i > 0 and _hertz_pressure(M, U, ep) > P_CAP:
+        if not solve[i]:  # left NaN: filled along U by build_table
+            prev = None
+            continue
+        if i > 0 and solve[i - 1] and _hertz_pressure(M, U, ep) > P_CAP:
             extend(i)
             continue
         try:
@@ -518,12 +593,34 @@ def _build_line(args):
     return vals, fine, failed, time.process_time() - cpu, grids
 
 
+def _fill_along_u(table, ln_u, coarse):
+    """Fill the NaN cells of ``table`` (fields x M x U x SRR) on the U nodes outside
+    ``coarse`` (indices of a uniform sub-axis of ``ln_u``) with the padded Catmull-Rom
+    interpolant of the coarse nodes along ln U, in place."""
+    if len(coarse) == ln_u.size:
+        return
+    lc = ln_u[coarse]
+    h = lc[1] - lc[0]
+    padded = _pad(table[:, :, coarse, :], axes=(2,))
+    for j in range(ln_u.size):
+        if j in coarse:
+            continue
+        x = (ln_u[j] - lc[0]) / h
+        i = min(int(x), len(coarse) - 2)
+        w = _catmull_rom(x - i)[0]
+        est = sum(w[q] * padded[:, :, i + q, :] for q in range(4))
+        hole = np.isnan(table[:, :, j, :])
+        table[:, :, j, :][hole] = est[hole]
+
+
 def build_table(
     lubricant,
     e_prime,
     m_range=M_RANGE,
     m_refine=M_REFINE,
     u_range=U_RANGE,
+    u_refine=U_REFINE,
+    u_refine_m_band=U_REFINE_M_BAND,
     srr_range=SRR_RANGE,
     n_nodes=TABLE_NODES,
     progress=False,
@@ -535,7 +632,8 @@ def build_table(
     lub = lubricant
     m_ax = {"M": list(m_range), "M refine": None if m_refine is None else list(m_refine)}
     Ms = m_nodes(m_ax)
-    Us = np.exp(np.linspace(math.log(u_range[0]), math.log(u_range[1]), u_range[2]))
+    u_ax = {"U": list(u_range), "U refine": None if u_refine is None else list(u_refine)}
+    Us = axis_nodes(u_ax, "U")
     Ss = np.expm1(np.linspace(0.0, math.log1p(srr_range[1]), srr_range[2]))
     table = np.empty((len(FIELDS), Ms.size, Us.size, Ss.size))
     fine, failed = [], []
@@ -545,7 +643,19 @@ def build_table(
     jobs = sorted(
         ((j, k) for j in range(Us.size) for k in range(Ss.size)), key=lambda t: -(t[0] + t[1])
     )
-    tasks = [(Ms, Us[j], Ss[k], lub, ep, n_nodes) for j, k in jobs]
+    # the U nodes of the coarse axis, and the M cells solved on the lines of the others
+    coarse_u = [
+        j
+        for j, u in enumerate(Us)
+        if any(math.isclose(u, v, rel_tol=1e-9) for v in axis_nodes({"U": list(u_range)}, "U"))
+    ]
+    band = np.ones(Ms.size, bool)
+    if u_refine_m_band is not None:
+        band = (Ms >= u_refine_m_band[0] * (1 - 1e-9)) & (Ms <= u_refine_m_band[1] * (1 + 1e-9))
+    tasks = [
+        (Ms, Us[j], Ss[k], lub, ep, n_nodes, np.ones(Ms.size, bool) if j in coarse_u else band)
+        for j, k in jobs
+    ]
     if workers > 1:
         from concurrent.futures import ProcessPoolExecutor
 
@@ -562,6 +672,7 @@ def build_table(
         fine += f
         failed += x
         cpu += c
+    _fill_along_u(table, np.log(Us), coarse_u)
     seconds = time.perf_counter() - t0
     if progress:
         print(
@@ -578,9 +689,13 @@ def build_table(
             "M": [m_range[0], m_range[1], m_range[2]],
             "M refine": m_ax["M refine"],
             "U": [u_range[0], u_range[1], u_range[2]],
+            "U refine": u_ax["U refine"],
+            "U refine lines solved over M": None
+            if u_refine_m_band is None
+            else list(u_refine_m_band),
             "SRR": [srr_range[0], srr_range[1], srr_range[2]],
-            "spacing": "uniform in ln M (the cells between the two M refine nodes divided "
-            "into its count), ln U (mean speed), ln(1 + SRR)",
+            "spacing": "uniform in ln M and ln U (mean speed; on each, the cells between "
+            "the two refine nodes divided into its count), and in ln(1 + SRR)",
             "Hertz pressure cap [Pa]": P_CAP,
         },
         "n_nodes": n_nodes,

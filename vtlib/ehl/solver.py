@@ -77,8 +77,10 @@ MAX_AUTO_NODES = 2049
 # derivative: extrapolated, n is 0.003-0.010 off, against 0.0004-0.002 with 1025 + 513 nodes
 # (measured against the extrapolation of 1025- and 2049-node fixed-node fits,
 # _fixed_node_exponent, at flank angles of the default cycle and random transition points;
-# at H 2.36, M 1.2, n -0.136: 0.0061 against 0.0016). Above, DERIVATIVE_BLEND_H takes over
-TRANSITION_H = (0.85, 2.5)
+# at H 2.36, M 1.2, n -0.136: 0.0061 against 0.0016; at H 0.81-0.83, n 0.155, flank angles
+# of the 2000 r/min cycle: 0.0024-0.0037 against 0.0002; at H 0.76 0.0010, at H 0.4-0.56
+# within 0.0008 on 513 nodes). Above, DERIVATIVE_BLEND_H takes over
+TRANSITION_H = (0.75, 2.5)
 TRANSITION_NODES = 1025
 
 
