@@ -328,6 +328,24 @@ class _System:
             J[k[s3], idx[s3] - 2] += lo2[idx[s3]]
             return J
 
+        def block(a, b, out):
+            """Rows and columns a..b (interior indices, inclusive) of d A / d P into ``out``
+            (a square view), from views of G: the Newton matrix of a contiguous free set.
+            The same sums in the same order as :func:`rows`."""
+            c = slice(a, b + 1)
+            J = out
+            np.multiply(bm1[c, None], G[a : b + 1, c], out=J)
+            J += b0[c, None] * G[a + 1 : b + 2, c]
+            J += bp1[c, None] * G[a + 2 : b + 3, c]
+            r0 = max(a, 1)
+            J[r0 - a :] += bm2[r0 : b + 1, None] * G[r0 - 1 : b, c]
+            k = np.arange(b - a + 1)
+            J[k, k] += dl[c]
+            J[k[1:], k[1:] - 1] += lo[a + 1 : b + 1]
+            J[k[:-1], k[:-1] + 1] += up[a:b]
+            J[k[2:], k[2:] - 2] += lo2[a + 2 : b + 1]
+            return J
+
         def matvec(v):
             """d A / d P times v (v over the interior nodes) without forming the matrix."""
             Gv = G @ v
@@ -338,6 +356,7 @@ class _System:
             return y
 
         out["J_rows"] = rows
+        out["J_block"] = block
         out["J_matvec"] = matvec
         out["J_diag"] = jd
         out["J_H0"] = bm2 + bm1 + b0 + bp1  # d A / d H0
@@ -472,18 +491,23 @@ def _factor(ev, active, dx, full=False):
             "diag": _diag(ev),
             "full": True,
         }
-    Jf = ev["J_rows"](free)
     mat = np.empty((nf + 1, nf + 1))
-    mat[:nf, :nf] = Jf[:, free]
+    if nf and free[-1] - free[0] + 1 == nf:
+        # the pressure zone in one piece (the usual case): the block without gathers
+        ev["J_block"](int(free[0]), int(free[-1]), mat[:nf, :nf])
+    else:
+        mat[:nf, :nf] = ev["J_rows"](free)[:, free]
     mat[:nf, nf] = ev["J_H0"][free]
     mat[nf, :nf] = dx
     mat[nf, nf] = 0.0
-    lu = sla.lu_factor(mat, check_finite=False)
+    lu = sla.lu_factor(mat, overwrite_a=True, check_finite=False)
     return {
         "lu": lu,
         "free": free,
         "act": act,
-        "Jfa": Jf[:, act],
+        # the free rows' dependence on the active nodes, as a product (the chord steps')
+        "matvec": ev["J_matvec"],
+        "m": active.size,
         "active": active,
         "diag": _diag(ev),
     }
@@ -500,9 +524,12 @@ def _newton_step(fac, A, P, dx):
         return dP, float(sol[-1])
     free, act = fac["free"], fac["act"]
     dP_act = -Pi[act]
-    rhs = np.append(
-        -A[free] - fac["Jfa"] @ dP_act, -(dx * np.sum(P) - 0.5 * math.pi) - dx * np.sum(dP_act)
-    )
+    coupling = 0.0
+    if act.size and np.any(dP_act):
+        v = np.zeros(fac["m"])
+        v[act] = dP_act
+        coupling = fac["matvec"](v)[free]
+    rhs = np.append(-A[free] - coupling, -(dx * np.sum(P) - 0.5 * math.pi) - dx * np.sum(dP_act))
     sol = sla.lu_solve(fac["lu"], rhs, check_finite=False)
     dP = np.zeros_like(P)
     dP[1:-1][free] = sol[:-1]
