@@ -288,3 +288,19 @@ def test_bad_input_raises():
     with pytest.raises(ehl.EHLConvergenceError) as exc:
         ehl.solve_line_contact(1e5, R, E_PRIME, 0.5, 0.0, lub, max_iter=1)
     assert exc.value.residual > 0
+
+
+def test_single_precision_newton_matrix_gives_the_double_precision_solution(monkeypatch):
+    # 1025 nodes in the transition (about 950 free nodes: factorised in single precision by
+    # default); the converged film and its load derivative (refined on double-precision
+    # products) match an all-double solve
+    lub = ehl.load_lubricant()
+    w, r, u, us = _dimensionless_point(1.53, 8e-12, 0.77, lub)
+    single = ehl.solve_line_contact(w, r, E_PRIME, u, us, lub)
+    monkeypatch.setattr(solver, "SINGLE_PRECISION_NODES", 10**9)
+    double = ehl.solve_line_contact(w, r, E_PRIME, u, us, lub)
+    assert single.x.size == double.x.size == 1025
+    assert single.h_c == pytest.approx(double.h_c, rel=1e-9)
+    assert single.h_min == pytest.approx(double.h_min, rel=1e-9)
+    assert single.dh_c_dw == pytest.approx(double.dh_c_dw, rel=1e-6)
+    assert single.load_residual <= 1e-6

@@ -60,12 +60,10 @@ fixed M).
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: about 177 CPU seconds of solves (117 lines of 29 cells, the
-cheapest at about 20 ms with the warm start along M, the transition's cells on 1025 nodes at
-about 0.1 s, the shear-thinned films at high U and SRR on 1025 or 2049 nodes at up to 0.6 s),
-93 s on two idle cores: over the minute of the target, the cost of the 1025-node transition
-cells and the refined U axis that bring K_oil to the figures above. The header records the
-build's own.
+it runs on two processes: about 100-115 CPU seconds of solves (117 lines of 29 cells, the
+cheapest at about 10 ms with the warm start along M, the transition's cells on 1025 nodes at
+about 0.05 s, the shear-thinned films at high U and SRR on 1025 or 2049 nodes at up to 0.4 s),
+so under a minute on two idle cores (49-58 s measured); the header records the build's own.
 
 Outside the table:
 

@@ -18,19 +18,22 @@ matrix. Cavitation by complementarity, min(P_i, -A_i/|dA_i/dP_i|) = 0, which giv
 Reynolds (Swift-Stieber) outlet condition p = dp/dx = 0 at the free boundary.
 
 Solution: semismooth (active-set) Newton on (P, H0) with the exact dense Jacobian, only the
-pressurised nodes in the linear system, backtracking line search that keeps H > 0, the
-Jacobian kept while it contracts (chord steps). Warm start from a previous result: on its grid
-when that still suits the regime, from the previous solution's load tangent when only the load
-changed, else from its pressure stretched with the pressure zone and interpolated onto the
-new grid; if that fails, a cold start, and then continuation in the pressure-viscosity
-coupling (ln eta scaled by t from 0 to 1). The load derivatives solve the Newton system at the
-solution, by iterative refinement on the last chord factorisation when it is still close:
-h_c's along nodes fixed in space (the discrete cavitation boundary, pinned to a node, then
-crosses a node only every ~12 % of the load, so the sawtooth it leaves in the derivative is
-+-0.002 in the load exponent on 513 nodes, against +-0.013-0.025 on nodes fixed in Hertz
-units), h_min's and the warm-start tangent along nodes fixed in Hertz units (which follow the
-outlet constriction). In thick films, where that derivative (one active set) is still a
-sawtooth in the load, the load exponents come from a secant instead (``extrapolate`` below).
+pressurised nodes in the linear system (factorised in single precision from
+SINGLE_PRECISION_NODES of them: the steps are then accurate to about 1e-6, which the iteration
+corrects; double precision if such a step gives no descent), backtracking line search that
+keeps H > 0, the Jacobian kept while it contracts (chord steps). Warm start from a previous
+result: on its grid when that still suits the regime, from the previous solution's load tangent
+when only the load changed, else from its pressure stretched with the pressure zone and
+interpolated onto the new grid; if that fails, a cold start, and then continuation in the
+pressure-viscosity coupling (ln eta scaled by t from 0 to 1). The load derivatives solve the
+Newton system at the solution, by iterative refinement on the last factorisation (a chord one
+when it is still close) with double-precision products: h_c's along nodes fixed in space (the
+discrete cavitation boundary, pinned to a node, then crosses a node only every ~12 % of the
+load, so the sawtooth it leaves in the derivative is +-0.002 in the load exponent on 513 nodes,
+against +-0.013-0.025 on nodes fixed in Hertz units), h_min's and the warm-start tangent along
+nodes fixed in Hertz units (which follow the outlet constriction). In thick films, where that
+derivative (one active set) is still a sawtooth in the load, the load exponents come from a
+secant instead (``extrapolate`` below).
 
 The computational domain adapts to the regime: the inlet spans 3.5 + 12 to 24 sqrt(2 H_est)
 Hertz half-widths (tens of them in the rigid-isoviscous regime, a few at heavy load), the
@@ -71,6 +74,9 @@ DERIVATIVE_BLEND_H = (2.5, 4.0)
 # physical grid (Newton: up to 0.014), and the rigid-isoviscous n = 1 within 0.0007
 SECANT_STEP = 0.10
 MAX_AUTO_NODES = 2049
+# free nodes from which the Newton matrix is factorised in single precision (about 1.8 times
+# faster on 1000 free nodes; its steps are accurate to about 1e-6, see _lu_solve)
+SINGLE_PRECISION_NODES = 400
 # Moes's Hertzian films over which "auto" starts at TRANSITION_NODES: the deep part of the
 # piezoviscous-rigid transition, where the load exponent dips to about -0.2. There the
 # 257-node partner of a 513-node grid is not yet in the asymptotic range for the load
@@ -241,6 +247,12 @@ class _System:
     def film(self, P, H0):
         return H0 + self.x2 + self.Kpi @ P[1:-1]
 
+    def kernel_single(self):
+        """Kpi in single precision (for single-precision Newton matrices), made once."""
+        if getattr(self, "_kpi32", None) is None:
+            self._kpi32 = self.Kpi.astype(np.float32)
+        return self._kpi32
+
     def evaluate(self, P, H0, jacobian=False, H=None):
         """Reynolds residual A at interior nodes (and its pieces for the Jacobian); ``H``: the
         film of (P, H0) if the caller has it."""
@@ -331,14 +343,20 @@ class _System:
         def block(a, b, out):
             """Rows and columns a..b (interior indices, inclusive) of d A / d P into ``out``
             (a square view), from views of G: the Newton matrix of a contiguous free set.
-            The same sums in the same order as :func:`rows`."""
+            The same sums in the same order as :func:`rows`; in single precision if ``out``
+            is (for a single-precision LU: half the memory traffic)."""
             c = slice(a, b + 1)
             J = out
-            np.multiply(bm1[c, None], G[a : b + 1, c], out=J)
-            J += b0[c, None] * G[a + 1 : b + 2, c]
-            J += bp1[c, None] * G[a + 2 : b + 3, c]
+            Gb = G
+            cf = (bm1, b0, bp1, bm2)
+            if out.dtype == np.float32:
+                Gb = self.kernel_single()
+                cf = tuple(v.astype(np.float32) for v in cf)
+            np.multiply(cf[0][c, None], Gb[a : b + 1, c], out=J)
+            J += cf[1][c, None] * Gb[a + 1 : b + 2, c]
+            J += cf[2][c, None] * Gb[a + 2 : b + 3, c]
             r0 = max(a, 1)
-            J[r0 - a :] += bm2[r0 : b + 1, None] * G[r0 - 1 : b, c]
+            J[r0 - a :] += cf[3][r0 : b + 1, None] * Gb[r0 - 1 : b, c]
             k = np.arange(b - a + 1)
             J[k, k] += dl[c]
             J[k[1:], k[1:] - 1] += lo[a + 1 : b + 1]
@@ -465,11 +483,12 @@ def _merit(A, P, diag, dx):
     return max(float(np.max(np.abs(r))), abs(dx * np.sum(P) - 0.5 * math.pi))
 
 
-def _factor(ev, active, dx, full=False):
+def _factor(ev, active, dx, full=False, single=None):
     """LU of the reduced Newton matrix: free interior nodes and H0 (active: P = 0).
 
     ``full``: the plain variant, all interior nodes in the matrix (identity rows for the
-    active ones), for the benchmark's reference.
+    active ones), for the benchmark's reference. ``single``: the LU in single precision
+    (default: from SINGLE_PRECISION_NODES free nodes); see :func:`_lu_solve`.
     """
     free = np.nonzero(~active)[0]
     act = np.nonzero(active)[0]
@@ -491,7 +510,9 @@ def _factor(ev, active, dx, full=False):
             "diag": _diag(ev),
             "full": True,
         }
-    mat = np.empty((nf + 1, nf + 1))
+    if single is None:
+        single = nf >= SINGLE_PRECISION_NODES
+    mat = np.empty((nf + 1, nf + 1), dtype=np.float32 if single else np.float64)
     if nf and free[-1] - free[0] + 1 == nf:
         # the pressure zone in one piece (the usual case): the block without gathers
         ev["J_block"](int(free[0]), int(free[-1]), mat[:nf, :nf])
@@ -503,6 +524,8 @@ def _factor(ev, active, dx, full=False):
     lu = sla.lu_factor(mat, overwrite_a=True, check_finite=False)
     return {
         "lu": lu,
+        "single": single,
+        "ev": ev,
         "free": free,
         "act": act,
         # the free rows' dependence on the active nodes, as a product (the chord steps')
@@ -511,6 +534,17 @@ def _factor(ev, active, dx, full=False):
         "active": active,
         "diag": _diag(ev),
     }
+
+
+def _lu_solve(fac, rhs):
+    """The reduced Newton system's solution for ``rhs`` from the factorisation ``fac``. A
+    single-precision LU solves to about 1e-6 relative (measured 4e-7 to 2e-6 on 1025-node
+    Newton matrices): enough for a Newton or chord step, which the iteration corrects; where
+    the exact answer matters (the load derivatives) :func:`_solve_at_solution` refines it on
+    double-precision products."""
+    if fac.get("single"):
+        return sla.lu_solve(fac["lu"], rhs.astype(np.float32), check_finite=False).astype(float)
+    return sla.lu_solve(fac["lu"], rhs, check_finite=False)
 
 
 def _newton_step(fac, A, P, dx):
@@ -530,7 +564,7 @@ def _newton_step(fac, A, P, dx):
         v[act] = dP_act
         coupling = fac["matvec"](v)[free]
     rhs = np.append(-A[free] - coupling, -(dx * np.sum(P) - 0.5 * math.pi) - dx * np.sum(dP_act))
-    sol = sla.lu_solve(fac["lu"], rhs, check_finite=False)
+    sol = _lu_solve(fac, rhs)
     dP = np.zeros_like(P)
     dP[1:-1][free] = sol[:-1]
     dP[1:-1][act] = dP_act
@@ -550,6 +584,7 @@ def _newton(sysm, P, H0, tol, max_iter, plain=False, final_factor=True):
     diag = _diag(ev)
     fac = None
     drift = 0.0  # distance travelled since the last factorisation
+    double = False  # set when a single-precision LU gave no descent
     m0 = _merit(ev["A"], P, diag, dx)
     it = 0
     while it < max_iter:
@@ -563,7 +598,7 @@ def _newton(sysm, P, H0, tol, max_iter, plain=False, final_factor=True):
             diag = _diag(ev)
             active = P[1:-1] < -ev["A"] / diag
             try:
-                fac = _factor(ev, active, dx, full=plain)
+                fac = _factor(ev, active, dx, full=plain, single=False if double else None)
             except (sla.LinAlgError, ValueError):
                 return P, H0, it, False, m0, None
             drift = 0.0
@@ -578,9 +613,12 @@ def _newton(sysm, P, H0, tol, max_iter, plain=False, final_factor=True):
         for _ in range(12):
             Pn = P + step * dP
             H0n = H0 + step * dH0
-            evn = sysm.evaluate(Pn, H0n)
-            if evn is not None:
-                mn = _merit(evn["A"], Pn, fac["diag"], dx)
+            # a trial far off (a long first step) can overflow the viscosity: it is
+            # rejected by its non-finite merit, and the step shortened
+            with np.errstate(over="ignore", invalid="ignore"):
+                evn = sysm.evaluate(Pn, H0n)
+                mn = math.inf if evn is None else _merit(evn["A"], Pn, fac["diag"], dx)
+            if math.isfinite(mn):
                 if mn <= (1.0 - 1e-4 * step) * m0 or mn < tol:
                     accepted = True
                     break
@@ -591,6 +629,12 @@ def _newton(sysm, P, H0, tol, max_iter, plain=False, final_factor=True):
             step *= 0.5
         if not accepted:
             if not fresh:
+                ev = sysm.evaluate(P, H0, jacobian=True)
+                fac = None
+                continue
+            if fac.get("single") and not double:
+                # no descent from the single-precision LU: the rest of this solve in double
+                double = True
                 ev = sysm.evaluate(P, H0, jacobian=True)
                 fac = None
                 continue
@@ -686,9 +730,10 @@ def _solve_at_solution(sysm, fac, rhs, P, H0):
     at the solution), iterative refinement on the exact products converges to the exact
     system's answer (relative residual 1e-10; round-off leaves about 5e-12); it falls back to
     a new factorisation if it does not within 12 sweeps."""
-    lu = fac["lu"]
-    sol = sla.lu_solve(lu, rhs, check_finite=False)
+    sol = _lu_solve(fac, rhs)
     ev = fac.get("exact")
+    if ev is None and fac.get("single"):
+        ev = fac["ev"]  # a single-precision LU at the solution: refine on its own Jacobian
     if ev is None:
         return sol
     free = fac["free"]
@@ -702,9 +747,9 @@ def _solve_at_solution(sysm, fac, rhs, P, H0):
         )
         if float(np.max(np.abs(r))) <= 1e-10 * scale:
             return sol
-        sol = sol + sla.lu_solve(lu, r, check_finite=False)
-    exact = _factor(ev, fac["active"], sysm.dx)
-    return sla.lu_solve(exact["lu"], rhs, check_finite=False)
+        sol = sol + _lu_solve(fac, r)
+    exact = _factor(ev, fac["active"], sysm.dx, single=False)
+    return _lu_solve(exact, rhs)
 
 
 def _interp_center(X, H):
