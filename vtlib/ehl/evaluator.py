@@ -14,7 +14,7 @@ are solved over M 0.18-18 (``U_REFINE_M_BAND``); outside it their cells are the 
 interpolant of the coarse U nodes:
 
 - g = ln(h_c / h_c,Moes) (Moes's formula with this oil's L divides out most of the variation),
-- n = -d ln h_c / d ln w from the converged Newton system (kept for checks),
+- n = -d ln h_c / d ln w from the converged Newton system (the nodal slopes along ln M),
 - ln(h_min / h_c), ln(p_max / p_H), and the traction coefficient T/w.
 
 Interpolation: g tricubically, by cubic Hermite along ln M with the nodal slopes
@@ -22,8 +22,7 @@ dg/d ln M = -n - d ln H_Moes/d ln M from the stored n, by cubic Hermite along ln
 three-point (non-uniform central) slopes, Catmull-Rom where the spacing is uniform, and
 Catmull-Rom along ln(1 + SRR) (C1; the U and SRR faces are padded by one quadratically
 extrapolated layer, so edge cells use second-order one-sided slopes); the other fields
-trilinearly. The load derivative is the
-derivative of the same h_c interpolant,
+trilinearly. The load derivative is the derivative of the same h_c interpolant,
 d ln h_c/d ln w = d ln H_Moes/d ln M + dg/d ln M (M is proportional to w at fixed R, u_e, u_s;
 U and SRR do not depend on w), so dh_c_dw is consistent with h_c (the dynamics uses it as the
 Jacobian of delta = delta_d(F) - h_c(F)). In the piezoviscous-rigid regime h_c rises slightly
