@@ -1086,8 +1086,13 @@ def _secant_weight(fine):
     between."""
     if not math.isfinite(fine.moes_M):
         return 0.0
+    return _blend_weight(fine.moes_M, fine.moes_L)
+
+
+def _blend_weight(M, L):
+    """The secant's weight for Moes's groups M, L (see :func:`_secant_weight`)."""
     lo, hi = DERIVATIVE_BLEND_H
-    return min(1.0, max(0.0, (_moes_hc_hertzian(fine.moes_M, fine.moes_L) - lo) / (hi - lo)))
+    return min(1.0, max(0.0, (_moes_hc_hertzian(M, L) - lo) / (hi - lo)))
 
 
 def _a_priori_secant_weight(kw):
@@ -1097,9 +1102,7 @@ def _a_priori_secant_weight(kw):
     ue = kw["entrainment_velocity"]
     if not (w > 0.0 and R > 0.0 and ep > 0.0 and ue != 0.0 and math.isfinite(ue)):
         return 0.0
-    lo, hi = DERIVATIVE_BLEND_H
-    h = _moes_hc_hertzian(*moes_groups(w, R, ep, ue, _default_lubricant(kw["lubricant"])))
-    return min(1.0, max(0.0, (h - lo) / (hi - lo)))
+    return _blend_weight(*moes_groups(w, R, ep, ue, _default_lubricant(kw["lubricant"])))
 
 
 def _secant_exponents(fine, kw):
