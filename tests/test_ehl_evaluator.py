@@ -20,10 +20,11 @@ def ev():
 
 def test_evaluator_matches_direct_solves_at_random_points(ev):
     # random flank-like points (fixed seed) inside the table and inside what the default case
-    # reaches (p_H below 1 GPa, SRR up to 3): h_c within 1 % of direct solves (the issue's
-    # target); the load exponent n = -d ln h_c/d ln w within 0.03 (relative errors of
-    # K_oil = w L/(n h_c) are unbounded where n crosses zero, in the piezoviscous-rigid
-    # regime; see the module docstring)
+    # reaches (p_H below 1 GPa, SRR up to 3), against the solver's defaults (the table's own
+    # cells): h_c within 1 % (the target); the load exponent n = -d ln h_c/d ln w
+    # within 0.008 (0.005 measured; K_oil = w L/(n h_c) within 1.3 % at the four points with
+    # n of 0.6-0.96; its relative error is unbounded where n crosses zero, as at the first,
+    # in the piezoviscous-rigid regime; see the module docstring)
     rng = np.random.default_rng(5)
     lub = ev.lubricant
     for _ in range(5):
@@ -31,13 +32,12 @@ def test_evaluator_matches_direct_solves_at_random_points(ev):
         R = rng.uniform(0.008, 0.06)
         u = 10 ** rng.uniform(-0.3, 1.0)
         us = u * rng.uniform(0.5, 3.0)
-        n = ehl.nodes_needed(w, R, E_PRIME, u, lub)
-        r = ehl.solve_line_contact(w, R, E_PRIME, u, us, lub, n_nodes=n)
+        r = ehl.solve_line_contact(w, R, E_PRIME, u, us, lub)
         assert r.hertz_pressure < 1e9
         s = ev.evaluate(w, R, u, us)
         assert s.flag == ""
         assert s.h_c == pytest.approx(r.h_c, rel=0.01)
-        assert abs(s.dh_c_dw * w / s.h_c - r.dh_c_dw * w / r.h_c) < 0.03
+        assert abs(s.dh_c_dw * w / s.h_c - r.dh_c_dw * w / r.h_c) < 0.008
 
 
 def test_evaluator_strong_eyring_thinning_within_one_percent(ev):
