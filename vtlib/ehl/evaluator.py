@@ -641,11 +641,8 @@ def build_table(
         ((j, k) for j in range(Us.size) for k in range(Ss.size)), key=lambda t: -(t[0] + t[1])
     )
     # the U nodes of the coarse axis, and the M cells solved on the lines of the others
-    coarse_u = [
-        j
-        for j, u in enumerate(Us)
-        if any(math.isclose(u, v, rel_tol=1e-9) for v in axis_nodes({"U": list(u_range)}, "U"))
-    ]
+    Uc = axis_nodes({"U": list(u_range)}, "U")
+    coarse_u = [j for j, u in enumerate(Us) if np.any(np.isclose(Uc, u, rtol=1e-9, atol=0.0))]
     band = np.ones(Ms.size, bool)
     if u_refine_m_band is not None:
         band = (Ms >= u_refine_m_band[0] * (1 - 1e-9)) & (Ms <= u_refine_m_band[1] * (1 + 1e-9))

@@ -243,13 +243,14 @@ class _System:
         self.Kpi = -K[:, 1:-1] / math.pi if Kpi is None else Kpi
         self.prob = prob
         self.x2 = 0.5 * X**2
+        self._kpi32 = None  # kernel_single()
 
     def film(self, P, H0):
         return H0 + self.x2 + self.Kpi @ P[1:-1]
 
     def kernel_single(self):
         """Kpi in single precision (for single-precision Newton matrices), made once."""
-        if getattr(self, "_kpi32", None) is None:
+        if self._kpi32 is None:
             self._kpi32 = self.Kpi.astype(np.float32)
         return self._kpi32
 
