@@ -132,6 +132,39 @@ def test_refined_u_axis_nodes_and_stencil():
             assert hermite == pytest.approx(f(x[j] + t * h), abs=1e-10)
 
 
+def test_quintic_along_m_reproduces_a_cubic_in_ln_m(ev):
+    from vtlib.ehl.evaluator import FilmEvaluator, _coordinate, _dln_moes, axis_nodes
+
+    # g cubic in ln M, the same at every (U, SRR), with its exact nodal slopes: the nodal
+    # curvatures (three-point differences of the slopes, exact for quadratics) are exact, so
+    # the quintic Hermite returns g and dg/d ln M exactly, on the non-uniform M axis and
+    # across the ends of its refined segment
+    ax = ev.header["axes"]
+    lnm = np.log(axis_nodes(ax, "M"))
+    lnu = np.log(axis_nodes(ax, "U"))
+
+    def f(x):
+        return 0.3 - 0.2 * x + 0.05 * x**2 - 0.01 * x**3
+
+    def fp(x):
+        return -0.2 + 0.1 * x - 0.03 * x**2
+
+    t = ev.table.copy()
+    t[0] = f(lnm)[:, None, None]
+    for i, x in enumerate(lnm):
+        for j, y in enumerate(lnu):
+            t[1, i, j, :] = -fp(x) - _dln_moes(math.exp(x), ev._G * (2.0 * math.exp(y)) ** 0.25)
+    e2 = FilmEvaluator(t, ev.header)
+    seg = e2._m_seg
+    xs = np.concatenate([np.linspace(lnm[0], lnm[-1], 41), [seg[0] + 1e-3, seg[1] - 1e-3]])
+    for x in xs:
+        c = (_coordinate(x, e2._x0[0], e2._dx[0], seg), 4.3, 1.7)
+        idx, frac, _ = e2._cells(c)
+        g, dg = e2._cubic_g(idx, frac)
+        assert g == pytest.approx(f(x), abs=1e-11)
+        assert dg == pytest.approx(fp(x), abs=1e-10)
+
+
 def test_evaluator_is_smooth_across_the_refined_u_segment_end(ev):
     # h_c and dh_c/dw are continuous where the U spacing changes (the Hermite cells on either
     # side share the node's value and its three-point slope)

@@ -17,8 +17,10 @@ interpolant of the coarse U nodes:
 - n = -d ln h_c / d ln w from the converged Newton system (the nodal slopes along ln M),
 - ln(h_min / h_c), ln(p_max / p_H), and the traction coefficient T/w.
 
-Interpolation: g tricubically, by cubic Hermite along ln M with the nodal slopes
-dg/d ln M = -n - d ln H_Moes/d ln M from the stored n, by cubic Hermite along ln U with
+Interpolation: g by quintic Hermite along ln M with the nodal slopes
+dg/d ln M = -n - d ln H_Moes/d ln M from the stored n and the nodal curvatures from
+three-point differences of those slopes (C2 along M; over the 2000 r/min cycle this halves the
+cubic Hermite's K_oil error where n dips fastest), by cubic Hermite along ln U with
 three-point (non-uniform central) slopes, Catmull-Rom where the spacing is uniform, and
 Catmull-Rom along ln(1 + SRR) (C1; the U and SRR faces are padded by one quadratically
 extrapolated layer, so edge cells use second-order one-sided slopes); the other fields
@@ -45,24 +47,31 @@ worst is 0.2 % (notebook 03).
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
 transition at M about 1-2.5, where h_c rises with load). Over the random points with
-|n| >= 0.1 the median is 0.16-0.22 % and the worst 2.3 and 2.0 %; n is within 0.009-0.013 of
-the direct solve's (median 0.001). Over the 2000 r/min cycle (97 angles with |n| >= 0.1 on
-1-degree steps): median 0.55 %, worst 2 % at flank angles where n is -0.12 to -0.19, within
-0.84 % where n >= 0.3; the series stiffness of film and dry contact that the dynamics sees
-moves by 0.03 % at the median, 0.4 % at worst. Against grid-converged load exponents
+|n| >= 0.1 the median is 0.12-0.18 % and the worst 2.2 and 2.1 %; n is within 0.009-0.012 of
+the direct solve's (median 0.0007-0.0012). The cubic Hermite along ln M used before gave
+0.16-0.22 % and 2.3 and 2.0 % there; at the benchmark's 20 points (seed 11) it is better at
+worst, 2.2 % against 2.8 %, at M 42 and p_H 1.09 GPa, beyond the default case's reach. Over the 2000 r/min cycle (197 angles with
+|n| >= 0.1 on half-degree steps), against cold direct solves at the same angles: median
+0.32 %, worst 1.34 %; against the warm-started direct cycle, whose n carries a little of the
+previous angle's grid (0.22 % median, 1.75 % worst against the cold solves): median 0.38 %,
+worst 2.1 % (``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto
+a node the worst angles are within 0.3-0.6 %, so the interpolation along ln M, where n runs
+from -0.21 to -0.05 within one cell, is what is left); on 1-degree steps (notebook 03) median
+0.42 %, worst 2.1 %, and the series stiffness of film and dry contact that the dynamics sees
+moves by 0.02 % at the median, 0.7 % at worst. Against grid-converged load exponents
 (extrapolated fixed-node fits of 1025- and 2049-node films, ``benchmarks/ehl_load_exponent.py``)
 at the eight half-degree flank angles where evaluator and direct solve differ most, the
-direct solve's K_oil is within 0.1-0.7 % (2.1 % at four angles where n is -0.12) and the
-evaluator's within 0.5-2.4 %. Before the U axis was refined the evaluator was up to 5 % off
+evaluator's K_oil is within 0.05-1.6 % and the warm-started direct cycle's within 0.5-2.1 %.
+Before the U axis was refined the evaluator was up to 5 % off
 there (one coarse U cell spans a factor 2.6 in U, and n has a sharp dip along ln U at
 fixed M).
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: about 100-115 CPU seconds of solves (117 lines of 29 cells, the
+it runs on two processes: about 100-120 CPU seconds of solves (117 lines of 29 cells, the
 cheapest at about 10 ms with the warm start along M, the transition's cells on 1025 nodes at
 about 0.05 s, the shear-thinned films at high U and SRR on 1025 or 2049 nodes at up to 0.4 s),
-so under a minute on two idle cores (49-58 s measured); the header records the build's own.
+so about a minute on two idle cores (49-61 s measured); the header records the build's own.
 
 Outside the table:
 
@@ -121,10 +130,11 @@ P_CAP = 2.0e9
 FALLBACK_NODES = 2049
 TABLE_NODES = "auto"  # the solver's grid choice, with Richardson extrapolation
 INTERPOLATION = (
-    "log_hc_ratio: cubic Hermite along ln M (nodal slopes from n_c, the Newton system's load "
-    "exponent) x cubic Hermite along ln U (three-point slopes; Catmull-Rom where uniform) x "
-    "Catmull-Rom along ln(1 + SRR); dh_c/dw from the derivative of the same interpolant; "
-    "trilinear for log_hmin_ratio, log_pmax_ratio, traction_coefficient"
+    "log_hc_ratio: quintic Hermite along ln M (nodal slopes from n_c, the Newton system's "
+    "load exponent; nodal curvatures from their three-point differences) x cubic Hermite "
+    "along ln U (three-point slopes; Catmull-Rom where uniform) x Catmull-Rom along ln(1 + "
+    "SRR); dh_c/dw from the derivative of the same interpolant; trilinear for "
+    "log_hmin_ratio, log_pmax_ratio, traction_coefficient"
 )
 FIELDS = ("log_hc_ratio", "n_c", "log_hmin_ratio", "log_pmax_ratio", "traction_coefficient")
 
@@ -194,7 +204,7 @@ def _moes_H_slope(M, L):
 
 
 class FilmEvaluator:
-    """Table in (ln M, ln U, ln(1+SRR)) for one oil and E': cubic h_c, trilinear rest.
+    """Table in (ln M, ln U, ln(1+SRR)) for one oil and E': polynomial h_c, trilinear rest.
 
     See the module docstring.
     """
@@ -218,6 +228,7 @@ class FilmEvaluator:
         self._m_seg = _segments(lnm, ax, "M", self._dx[0])
         self._u_seg = _segments(lnu, ax, "U", self._dx[1])
         self._m_width = np.diff(lnm).tolist()
+        self._m_curv = _slope_difference_weights(lnm)
         self._u_stencil = [(m[1], m[3]) for m in _stencil_weights(lnu)]
         t = np.asarray(table, dtype=float)
         if t.shape != (len(FIELDS), *self._n) or min(self._n) < 3:
@@ -296,15 +307,10 @@ class FilmEvaluator:
         return out
 
     def _cubic_g(self, idx, frac):
-        """g and dg/d ln M: cubic Hermite along M with the nodal slopes from the Newton
-        system's load exponent; along U the cubic Hermite of three-point slopes (Catmull-Rom
-        where the spacing is uniform), Catmull-Rom along SRR (both padded)."""
-        t = frac[0]
-        width = self._m_width[idx[0]]
-        t2 = t * t
-        t3 = t2 * t
-        h = (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + t, -2.0 * t3 + 3.0 * t2, t3 - t2)
-        dh = (6.0 * t2 - 6.0 * t, 3.0 * t2 - 4.0 * t + 1.0, 6.0 * t - 6.0 * t2, 3.0 * t2 - 2.0 * t)
+        """g and dg/d ln M: quintic Hermite along M with the nodal values, the nodal slopes
+        from the Newton system's load exponent and the nodal curvatures from three-point
+        differences of those slopes; along U the cubic Hermite of three-point slopes
+        (Catmull-Rom where the spacing is uniform), Catmull-Rom along SRR (both padded)."""
         u = frac[1]
         u2 = u * u
         u3 = u2 * u
@@ -320,20 +326,58 @@ class FilmEvaluator:
         w0, w1, w2, w3 = _catmull_rom(frac[2])[0]
         c0, c1 = self._c0, self._c1
         g, sg = self._g, self._sg
-        gs = []
-        for p in range(2):
-            row = (idx[0] + p) * c0 + idx[1] * c1 + idx[2]
-            gv = sv = 0.0
+        i0 = idx[0]
+        k0, k1 = self._m_curv[i0], self._m_curv[i0 + 1]
+        # the slope along the M rows the two nodes' curvatures need, g on the cell's two,
+        # at this (U, SRR)
+        lo = k0[0][0]
+        base = idx[1] * c1 + idx[2]
+        ss = []
+        for i in range(lo, k1[-1][0] + 1):
+            row = i * c0 + base
+            sv = 0.0
             for q in range(4):
                 k = row + q * c1
-                gv += b[q] * (w0 * g[k] + w1 * g[k + 1] + w2 * g[k + 2] + w3 * g[k + 3])
                 sv += b[q] * (w0 * sg[k] + w1 * sg[k + 1] + w2 * sg[k + 2] + w3 * sg[k + 3])
-            gs.append((gv, sv))
-        (g0, s0), (g1, s1) = gs
+            ss.append(sv)
+        g0 = g1 = 0.0
+        r0 = i0 * c0 + base
+        for q in range(4):
+            k = r0 + q * c1
+            g0 += b[q] * (w0 * g[k] + w1 * g[k + 1] + w2 * g[k + 2] + w3 * g[k + 3])
+            k += c0
+            g1 += b[q] * (w0 * g[k] + w1 * g[k + 1] + w2 * g[k + 2] + w3 * g[k + 3])
+        width = self._m_width[i0]
+        s0, s1 = ss[i0 - lo], ss[i0 + 1 - lo]
+        q0 = q1 = 0.0
+        for j, c in k0:
+            q0 += c * ss[j - lo]
+        for j, c in k1:
+            q1 += c * ss[j - lo]
+        q0 *= width * width
+        q1 *= width * width
         s0 *= width
         s1 *= width
-        val = h[0] * g0 + h[1] * s0 + h[2] * g1 + h[3] * s1
-        der = dh[0] * g0 + dh[1] * s0 + dh[2] * g1 + dh[3] * s1
+        t = frac[0]
+        t2 = t * t
+        t3 = t2 * t
+        t4 = t3 * t
+        t5 = t4 * t
+        val = (
+            (1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5) * g0
+            + (t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5) * s0
+            + (0.5 * t2 - 1.5 * t3 + 1.5 * t4 - 0.5 * t5) * q0
+            + (0.5 * t3 - t4 + 0.5 * t5) * q1
+            + (-4.0 * t3 + 7.0 * t4 - 3.0 * t5) * s1
+            + (10.0 * t3 - 15.0 * t4 + 6.0 * t5) * g1
+        )
+        der = (
+            (-30.0 * t2 + 60.0 * t3 - 30.0 * t4) * (g0 - g1)
+            + (1.0 - 18.0 * t2 + 32.0 * t3 - 15.0 * t4) * s0
+            + (t - 4.5 * t2 + 6.0 * t3 - 2.5 * t4) * q0
+            + (1.5 * t2 - 4.0 * t3 + 2.5 * t4) * q1
+            + (-12.0 * t2 + 28.0 * t3 - 15.0 * t4) * s1
+        )
         return val, der / width
 
     def evaluate(self, load_per_length, radius, entrainment_velocity, sliding_velocity=0.0):
@@ -492,6 +536,31 @@ def _coordinate(x, x0, coarse, seg):
     if x <= cb:
         return ia + (x - ca) / fine
     return ib + (x - cb) / coarse
+
+
+def _slope_difference_weights(ln_nodes):
+    """Per node i of an axis, the (node, weight) pairs of the derivative of a nodal field
+    there: the three-point difference, exact for quadratics (central, non-uniform; one-sided
+    at the two end nodes)."""
+    x = np.asarray(ln_nodes, dtype=float)
+    last = x.size - 1
+    out = []
+    for i in range(x.size):
+        if i == 0 or i == last:
+            j = (0, 1, 2) if i == 0 else (last, last - 1, last - 2)
+            h1, h2 = x[j[1]] - x[i], x[j[2]] - x[i]
+            w = (-(h1 + h2) / (h1 * h2), h2 / (h1 * (h2 - h1)), -h1 / (h2 * (h2 - h1)))
+            out.append(tuple(sorted(zip(j, w, strict=True))))
+            continue
+        a, c = x[i] - x[i - 1], x[i + 1] - x[i]
+        out.append(
+            (
+                (i - 1, -c / (a * (a + c))),
+                (i, (c - a) / (a * c)),
+                (i + 1, a / (c * (a + c))),
+            )
+        )
+    return out
 
 
 def _stencil_weights(ln_nodes):
