@@ -5,9 +5,10 @@ N = 6; about two minutes). K_oil = L w/(n h_c), so its relative error is that of
 exponent n = -d ln h_c/d ln w divided by n; only angles of the EHL regime with |n| >= 0.1
 are counted. It prints:
 
-1. the warm-started direct cycle against cold solves at the same angles: the direct solve
-   reuses the previous angle's grid while it suits the regime, so its n carries a little
-   history (a different grid, a different discretisation error);
+1. the warm-started direct cycle against cold solves at the same angles: the cycle keeps the
+   previous angle's grid only where it is the cold solve's (``reuse_grid=False``), so this
+   should be nil (with the solver's default reuse, a grid kept over a range of domains left
+   K_oil 0.22 % off at the median and 1.75 % at worst);
 2. the evaluator against the cold solves (median and worst);
 3. at the N angles where the evaluator is furthest from the cold solve, the same comparison
    with the point moved to the nearest table node along each axis in turn (ln M, ln U,

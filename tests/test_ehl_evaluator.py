@@ -221,6 +221,30 @@ def test_evaluator_refuses_another_oil():
         film_evaluator(ehl.load_lubricant().with_changes(eta0=0.02), E_PRIME)
 
 
+def test_direct_cycle_gives_the_cold_solves(ev):
+    # the cam cycle warm-starts each angle from the previous one, and still returns what a
+    # cold solve gives at that angle (to the solver's tolerance): K_oil on the flank at
+    # half-degree steps, where grid reuse once left it up to 1.75 % off
+    prof = cam.load_cam_profile(data_path("cam_profile.csv"))
+
+    def force(th):
+        return cam.rigid_train_contact_force(
+            prof, th, 2000.0, 30e3, 250.0, 1.5, 0.25e-3 / 1.5, 0.36
+        )
+
+    lub = ev.lubricant
+    df = cycle(
+        prof, lub, force, 2000.0, 0.019, 0.014, E_PRIME, cam_angles_deg=np.arange(126.0, 130.1, 0.5)
+    )
+    for _, row in df.iloc[[0, 4, 8]].iterrows():
+        w = row["load_per_length [N/m]"]
+        r = ehl.solve_line_contact(
+            w, row["radius [m]"], E_PRIME, row["u_e [m/s]"], row["u_s [m/s]"], lub
+        )
+        assert row["h_c [m]"] == pytest.approx(r.h_c, rel=1e-6)
+        assert row["K_oil [N/m]"] == pytest.approx(-0.014 / r.dh_c_dw, rel=1e-4)
+
+
 def test_cycle_frame_has_units_flags_and_physics(ev):
     prof = cam.load_cam_profile(data_path("cam_profile.csv"))
 

@@ -243,6 +243,32 @@ def test_warm_start_gives_the_same_answer_in_fewer_iterations():
     assert warm.iterations < cold.iterations
 
 
+def test_warm_starts_without_grid_reuse_do_not_depend_on_the_history():
+    # along a cam flank the kinematics change from one angle to the next; with
+    # reuse_grid=False (what the cam cycle uses) each warm start gives the cold solve's
+    # answer. With the default reuse the grid of a previous angle, kept over a range of
+    # domains, leaves the load exponent up to 0.003 off (2 % of K_oil at n = -0.12)
+    lub = ehl.load_lubricant()
+    prev = None
+    for k in range(5):
+        kw = dict(
+            load_per_length=6e4 * (1 + 0.03 * k),
+            radius=0.03 * (1 - 0.04 * k),
+            e_prime=E_PRIME,
+            entrainment_velocity=2.0 * (1 + 0.05 * k),
+            sliding_velocity=1.5,
+            lubricant=lub,
+        )
+        warm = ehl.solve_line_contact(**kw, previous=prev, reuse_grid=False)
+        cold = ehl.solve_line_contact(**kw)
+        assert warm.x[0] == cold.x[0] and warm.x.size == cold.x.size
+        assert warm.h_c == pytest.approx(cold.h_c, rel=1e-6)
+        assert warm.dh_c_dw == pytest.approx(cold.dh_c_dw, rel=1e-5)
+        prev = warm
+    with pytest.raises(ValueError, match="reuse_grid"):
+        ehl.solve_line_contact(**kw, reuse_grid="no")
+
+
 def test_warm_start_on_a_new_grid_and_after_a_load_change():
     lub = ehl.load_lubricant()
     # a load 4 times larger needs another domain: the previous pressure is interpolated onto

@@ -3,7 +3,9 @@
 At every cam angle: flat-tappet kinematics (R, u_e, u_s), the contact force from the given
 function (until the dynamics exists: :func:`vtlib.cam.rigid_train_contact_force`), and a
 direct solve of the line-contact EHL problem (or the fast evaluator), warm-started from the
-previous angle.
+previous angle. The warm start only speeds the solve up: the previous angle's grid is kept
+only where it is the grid a cold solve builds (``reuse_grid=False``), so each angle's answer
+is that of a cold solve, whatever the angles before it.
 
 Rules, each flagged in the ``flag`` column and never raising mid-cycle:
 
@@ -156,6 +158,7 @@ def cycle(
                         n_nodes=nn,
                         previous=attempt,
                         roughness=roughness,
+                        reuse_grid=False,
                     )
                     break
                 except EHLConvergenceError:

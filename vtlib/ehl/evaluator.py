@@ -42,7 +42,7 @@ solver's docstring), so a cell is within about 0.1 % of the grid-converged film.
 against direct solves at random points inside the domain (``measure_error``; seeds 1 and 7,
 40 points each), h_c has a median error of 0.015-0.035 % and a worst of 0.44 and 0.32 %; the
 header of the committed table states its own check. Over the default 2000 r/min cycle the
-worst is 0.2 % (notebook 03).
+worst is 0.1 % (notebook 03).
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
@@ -50,21 +50,23 @@ transition at M about 1-2.5, where h_c rises with load). Over the random points 
 |n| >= 0.1 the median is 0.12-0.18 % and the worst 2.2 and 2.1 %; n is within 0.009-0.012 of
 the direct solve's (median 0.0007-0.0012). The cubic Hermite along ln M used before gave
 0.16-0.22 % and 2.3 and 2.0 % there; at the benchmark's 20 points (seed 11) it is better at
-worst, 2.2 % against 2.8 %, at M 42 and p_H 1.09 GPa, beyond the default case's reach. Over the 2000 r/min cycle (197 angles with
-|n| >= 0.1 on half-degree steps), against cold direct solves at the same angles: median
-0.32 %, worst 1.34 %; against the warm-started direct cycle, whose n carries a little of the
-previous angle's grid (0.22 % median, 1.75 % worst against the cold solves): median 0.38 %,
-worst 2.1 % (``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto
-a node the worst angles are within 0.3-0.6 %, so the interpolation along ln M, where n runs
-from -0.21 to -0.05 within one cell, is what is left); on 1-degree steps (notebook 03) median
-0.42 %, worst 2.1 %, and the series stiffness of film and dry contact that the dynamics sees
-moves by 0.02 % at the median, 0.7 % at worst. Against grid-converged load exponents
-(extrapolated fixed-node fits of 1025- and 2049-node films, ``benchmarks/ehl_load_exponent.py``)
-at the eight half-degree flank angles where evaluator and direct solve differ most, the
-evaluator's K_oil is within 0.05-1.6 % and the warm-started direct cycle's within 0.5-2.1 %.
-Before the U axis was refined the evaluator was up to 5 % off
-there (one coarse U cell spans a factor 2.6 in U, and n has a sharp dip along ln U at
-fixed M).
+worst, 2.2 % against 2.8 %, at M 42 and p_H 1.09 GPa, beyond the default case's reach.
+Over the 2000 r/min cycle (197 angles with |n| >= 0.1 on half-degree steps; the direct cycle
+gives the cold solves, see ``cycle``): median 0.32 %, worst 1.34 % (the cubic: 0.47 and
+1.97 %); ``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto a
+node the worst angles are within 0.3-0.6 %. What is left is not the resolution of the M
+axis alone: the cells' own n and h_c vary from one node to the next by the direct solve's
+discretisation noise (h_c by about 1e-4, which the Hermite turns into about 0.001 in n
+mid-cell). Cells solved without grid reuse along M (cold solves, three times the build
+time) were not better (worst 2.4 %), nor was an M axis twice as fine over the transition
+(tried with the cubic Hermite: worst 1.7 %). Against grid-converged load exponents
+(extrapolated fixed-node fits of 1025- and 2049-node films,
+``benchmarks/ehl_load_exponent.py``) at the eight half-degree angles where evaluator and
+direct solve differ most, the evaluator's K_oil is within 1.25-1.6 % and the direct solve's
+within 0.07-0.3 %; at the flank angles where n is -0.12 (128-130 deg) the evaluator is within
+0.15 % and the direct solve 1.0-1.2 % off. Before the U axis was refined the evaluator was up to
+5 % off on the flanks (one coarse U cell spans a factor 2.6 in U, and n has a sharp dip along
+ln U at fixed M).
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);

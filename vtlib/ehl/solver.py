@@ -801,6 +801,7 @@ def solve_line_contact(
     max_iter=60,
     method="newton",
     extrapolate=True,
+    reuse_grid=True,
 ) -> EHLResult:
     """Solve the steady (or squeeze) line-contact EHL problem.
 
@@ -829,6 +830,13 @@ def solve_line_contact(
         Warm start: its grid is reused when it still suits the regime (and its load tangent
         predicts the solution when only the load changed); otherwise its pressure is
         interpolated onto the new grid. The answer is that of a cold solve on the same grid.
+    reuse_grid : bool
+        With ``previous``: keep its grid while it still suits the regime (default; the
+        fastest warm start), or only where it is the very grid a cold solve of this contact
+        builds (False: the answer is that of a cold solve whatever came before, as for a
+        cam cycle, where reuse over a range of domains leaves the load exponent n up to
+        0.003 off the cold solve's: the inlet length and the spacing enter its
+        discretisation error; a node count kept from a refined previous solve likewise).
     squeeze : float, optional
         Rate of change of the film thickness dh/dt [m/s] (negative: the surfaces approach),
         uniform over the contact (rigid approach); needed when u_e = 0.
@@ -888,6 +896,7 @@ def solve_line_contact(
         tol=tol,
         max_iter=max_iter,
         method=method,
+        reuse_grid=reuse_grid,
     )
     if not auto:
         res = _solve_extrapolated(extrapolate, **kw)
@@ -915,7 +924,7 @@ def solve_line_contact(
             n0 = max(n0, TRANSITION_NODES)
     n = n0
     st = previous._state if previous is not None else None
-    if st is not None and st.get("refined") and st["n"] > n:
+    if reuse_grid and st is not None and st.get("refined") and st["n"] > n:
         n = st["n"]  # the previous solve needed a finer grid for its film: start there
     warm = previous  # on another grid, its pressure is interpolated onto the new one
     while True:
@@ -1165,6 +1174,7 @@ def _solve(
     tol,
     max_iter,
     method,
+    reuse_grid=True,
     _grid=None,
     _warm=None,
     _derivatives=True,
@@ -1184,6 +1194,8 @@ def _solve(
     if not isinstance(n_nodes, (int, np.integer)) or n_nodes < MIN_NODES:
         raise ValueError(f"n_nodes must be an integer >= {MIN_NODES}, got {n_nodes!r}")
     V.choice("method", method, ("newton", "plain"))
+    if not isinstance(reuse_grid, (bool, np.bool_)):
+        raise ValueError(f"reuse_grid must be True or False, got {reuse_grid!r}")
     squeeze_only = ue == 0.0
     if squeeze_only and (squeeze is None or squeeze >= 0.0):
         raise ValueError(
@@ -1216,11 +1228,11 @@ def _solve(
     ):
         st = previous._state
         x_in, x_out = _domain(h_est, squeeze_only)
-        if (
-            0.75 <= st["X"][0] / x_in <= 1.6
-            and 0.75 <= st["X"][-1] / x_out <= 1.6
-            and st["X"][1] - st["X"][0] <= required_spacing(h_est)
-        ):
+        if reuse_grid:
+            suits = 0.75 <= st["X"][0] / x_in <= 1.6 and 0.75 <= st["X"][-1] / x_out <= 1.6
+        else:
+            suits = st["X"][0] == x_in and st["X"][-1] == x_out
+        if suits and st["X"][1] - st["X"][0] <= required_spacing(h_est):
             X, K, Kpi = st["X"], st["K"], st["Kpi"]
             P0 = st["P"]
             if st.get("kinematics") == (R, ep, ue, us, squeeze, lub) and "dP_dw" in st:
