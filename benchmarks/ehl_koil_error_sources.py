@@ -32,7 +32,7 @@ from vtlib import cam  # noqa: E402
 from vtlib._paths import data_path  # noqa: E402
 from vtlib.ehl import load_lubricant, solve_line_contact  # noqa: E402
 from vtlib.ehl.cycle import cycle  # noqa: E402
-from vtlib.ehl.evaluator import axis_nodes, film_evaluator  # noqa: E402
+from vtlib.ehl.evaluator import _solve_point, axis_nodes, film_evaluator  # noqa: E402
 
 E_PRIME = 206e9 / (1 - 0.3**2)
 LUB = load_lubricant()
@@ -51,10 +51,8 @@ def _groups(w, R, ue, us):
 
 def _pair(ev, M, U, srr):
     """(n of a cold direct solve, n of the evaluator) at dimensionless (M, U, SRR)."""
-    u = U * E_PRIME * R_POINT / LUB.eta0
-    w = M * math.sqrt(2.0 * U) * E_PRIME * R_POINT
-    r = solve_line_contact(w, R_POINT, E_PRIME, u, srr * u, LUB)
-    f = ev.evaluate(w, R_POINT, u, srr * u)
+    r, (w, R, u, us) = _solve_point(M, U, srr, LUB, E_PRIME, R=R_POINT)
+    f = ev.evaluate(w, R, u, us)
     return _exponent(r, w), -f.dh_c_dw * w / f.h_c
 
 

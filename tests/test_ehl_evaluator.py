@@ -160,7 +160,7 @@ def test_quintic_along_m_reproduces_a_cubic_in_ln_m(ev):
     for x in xs:
         c = (_coordinate(x, e2._x0[0], e2._dx[0], seg), 4.3, 1.7)
         idx, frac, _ = e2._cells(c)
-        g, dg = e2._cubic_g(idx, frac)
+        g, dg = e2._hermite_g(idx, frac)
         assert g == pytest.approx(f(x), abs=1e-11)
         assert dg == pytest.approx(fp(x), abs=1e-10)
 

@@ -308,7 +308,7 @@ class FilmEvaluator:
             )
         return out
 
-    def _cubic_g(self, idx, frac):
+    def _hermite_g(self, idx, frac):
         """g and dg/d ln M: quintic Hermite along M with the nodal values, the nodal slopes
         from the Newton system's load exponent and the nodal curvatures from three-point
         differences of those slopes; along U the cubic Hermite of three-point slopes
@@ -418,7 +418,7 @@ class FilmEvaluator:
             math.log1p(srr) / self._dx[2],
         )
         idx, frac, out = self._cells(c)
-        g, dg = self._cubic_g(idx, frac)
+        g, dg = self._hermite_g(idx, frac)
         lmin, lpmax, mu = self._lookup(idx, frac)
         b = math.sqrt(8.0 * w * R / (math.pi * ep))
         p_h = 2.0 * w / (math.pi * b)
