@@ -165,6 +165,40 @@ def test_quintic_along_m_reproduces_a_cubic_in_ln_m(ev):
         assert dg == pytest.approx(fp(x), abs=1e-10)
 
 
+def test_fit_to_slopes_takes_out_scatter_of_the_values(ev):
+    from vtlib.ehl.evaluator import FIT_SIGMA_G, _fit_to_slopes, axis_nodes
+
+    # above the refined M segment: g smooth (a cubic in ln M) with its exact slopes, and the
+    # values scattered by +-FIT_SIGMA_G node to node (the cells' scatter there): the mean
+    # slope over each cell (what the quintic's derivative follows mid-cell) goes from up to
+    # 2 sigma_g/h off to within 0.001 of the truth (5e-4 measured), the nodes stay within
+    # the scatter (they follow the slopes from the held node, itself off by sigma_g);
+    # consistent data come back unchanged, as does everything up to the held node
+    lnm = np.log(axis_nodes(ev.header["axes"], "M"))
+    first = ev._m_seg[3]
+
+    def f(x):
+        return 0.3 - 0.2 * x + 0.05 * x**2 - 0.01 * x**3
+
+    def fp(x):
+        return -0.2 + 0.1 * x - 0.03 * x**2
+
+    exact = np.broadcast_to(f(lnm)[:, None, None], (lnm.size, 2, 3)).copy()
+    slope = np.broadcast_to(fp(lnm)[:, None, None], exact.shape).copy()
+    assert np.allclose(_fit_to_slopes(exact, slope, lnm, first), exact, rtol=0, atol=1e-12)
+    sign = (-1.0) ** np.arange(lnm.size)
+    noisy = exact + FIT_SIGMA_G * sign[:, None, None]
+    fit = _fit_to_slopes(noisy, slope, lnm, first)
+    assert np.array_equal(fit[: first + 1], noisy[: first + 1])
+    assert np.max(np.abs(fit[first + 1 :] - exact[first + 1 :])) < FIT_SIGMA_G
+    h = np.diff(lnm)[first:, None, None]
+    true_mean = np.diff(exact, axis=0)[first:] / h
+    assert (
+        np.max(np.abs(np.diff(noisy, axis=0)[first:] / h - true_mean)) > 1.5 * FIT_SIGMA_G / h.max()
+    )
+    assert np.max(np.abs(np.diff(fit, axis=0)[first:] / h - true_mean)) < 1e-3
+
+
 def test_evaluator_is_smooth_across_the_refined_u_segment_end(ev):
     # h_c and dh_c/dw are continuous where the U spacing changes (the Hermite cells on either
     # side share the node's value and its three-point slope)

@@ -180,6 +180,30 @@ def test_thick_film_load_exponent_from_the_secant():
             assert abs(-newton.dh_c_dw * w / newton.h_c - n_ref) > newton_off
 
 
+def test_heavy_load_exponent_from_the_pair_secants(monkeypatch):
+    # M 39.6-42.4, U 2.32e-11, SRR 0.94 (p_H 1.5 GPa, Moes's Hertzian film 0.05): the load
+    # exponent varies smoothly with the load (grid-converged fits: 0.1428 at M 40.5, 0.1429
+    # at M 43.4). The default (the Richardson pair's secants) stays within 0.0015 over loads
+    # 2.3 % apart and within 0.0015 of the fit; the pair's Newton derivatives, each with the
+    # pinned cavitation node's sawtooth, jumped by more than 0.005 (K_oil by 4 %) over them
+    lub = ehl.load_lubricant()
+    points = [_dimensionless_point(M, 2.32e-11, 0.9404, lub) for M in (39.59, 40.51, 41.46, 42.43)]
+
+    def exponents():
+        out = []
+        for w, r, u, us in points:
+            res = ehl.solve_line_contact(w, r, E_PRIME, u, us, lub)
+            out.append(-res.dh_c_dw * w / res.h_c)
+        return np.array(out)
+
+    n = exponents()
+    assert np.ptp(n) < 1.5e-3
+    w, r, u, us = points[1]
+    assert abs(n[1] - _converged_exponent(w, r, u, us, lub)) < 1.5e-3
+    monkeypatch.setattr(solver, "PAIR_SECANT_H", (-2.0, -1.0))  # the Newton pair alone
+    assert np.ptp(exponents()) > 5e-3
+
+
 def test_auto_grid_follows_a_shear_thinned_film():
     # SRR 50 at M = 56: Eyring thinning leaves h_c ~ 1/6 of the Newtonian estimate, too thin
     # for the 513 nodes that estimate asks for
@@ -205,15 +229,25 @@ def test_film_stiffness_routes_agree(definition):
     assert k_newton == pytest.approx(k_incr, rel=1e-3)
 
 
-def test_film_stiffness_routes_agree_in_a_thick_film():
-    # M 0.26, SRR 57: an increment that spans the pinned-boundary sawtooth (eps = 0.1) agrees
-    # with the solver's secant within 1 %
+@pytest.mark.parametrize(
+    "point, eps",
+    [
+        # thick film, M 0.26, SRR 57: the solver's secant spans +-10 % of the load
+        ((0.264, 1.551e-12, 56.88), 0.1),
+        # heavy load, M 40.5, p_H 1.5 GPa: the pair's secants span w exp(+-0.15) (0.14 %
+        # measured; at eps = 1e-3 the increment is 3.5 % off, the sawtooth)
+        ((40.51, 2.32e-11, 0.9404), 0.15),
+    ],
+)
+def test_film_stiffness_routes_agree_where_a_secant_gives_the_exponent(point, eps):
+    # an increment that spans the pinned-boundary sawtooth agrees with the solver's secant
+    # within 1 %
     lub = ehl.load_lubricant()
-    w, r_, u, us = _dimensionless_point(0.264, 1.551e-12, 56.88, lub)
+    w, r_, u, us = _dimensionless_point(*point, lub)
     r = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub)
     args = (w, r_, E_PRIME, u, 0.014, us, lub)
     k_newton = ehl.oil_film_stiffness(*args, result=r)
-    k_incr = ehl.oil_film_stiffness(*args, route="increment", eps=0.1, result=r)
+    k_incr = ehl.oil_film_stiffness(*args, route="increment", eps=eps, result=r)
     assert k_newton == pytest.approx(k_incr, rel=1e-2)
 
 

@@ -24,7 +24,12 @@ cubic Hermite's K_oil error where n dips fastest), by cubic Hermite along ln U w
 three-point (non-uniform central) slopes, Catmull-Rom where the spacing is uniform, and
 Catmull-Rom along ln(1 + SRR) (C1; the U and SRR faces are padded by one quadratically
 extrapolated layer, so edge cells use second-order one-sided slopes); the other fields
-trilinearly. The load derivative is the derivative of the same h_c interpolant,
+trilinearly. Above the refined M segment (M 5.6-100, the elastic regime, four wide cells) the
+nodal g are first fitted to the integrals of the nodal slopes (``_fit_to_slopes``, weighted
+least squares with the cells' measured scatter, FIT_SIGMA_G in g and FIT_SIGMA_N in n; the
+last refined node held): there the cells' g scatter by about 1e-3 and their n by about
+5e-4, and without the fit the quintic's derivative turned that scatter into 4 % of K_oil
+mid-cell (M 40, p_H 1.5 GPa). The load derivative is the derivative of the same h_c interpolant,
 d ln h_c/d ln w = d ln H_Moes/d ln M + dg/d ln M (M is proportional to w at fixed R, u_e, u_s;
 U and SRR do not depend on w), so dh_c_dw is consistent with h_c (the dynamics uses it as the
 Jacobian of delta = delta_d(F) - h_c(F)). In the piezoviscous-rigid regime h_c rises slightly
@@ -40,40 +45,47 @@ solved film (``n_nodes="auto"``), h_c and h_min are Richardson extrapolated to z
 and their load exponents extrapolated too, or taken from a secant in thick films (the
 solver's docstring), so a cell is within about 0.1 % of the grid-converged film. Measured
 against direct solves at random points inside the domain (``measure_error``; seeds 1 and 7,
-40 points each), h_c has a median error of 0.015-0.035 % and a worst of 0.44 and 0.32 %; the
+40 points each), h_c has a median error of 0.024-0.042 % and a worst of 0.44 and 0.34 %; the
 header of the committed table states its own check. Over the default 2000 r/min cycle the
 worst is 0.1 % (notebook 03).
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
 transition at M about 1-2.5, where h_c rises with load). Over the random points with
-|n| >= 0.1 the median is 0.12-0.18 % and the worst 2.2 and 2.1 %; n is within 0.009-0.012 of
-the direct solve's (median 0.0007-0.0012). The cubic Hermite along ln M used before gave
-0.16-0.22 % and 2.3 and 2.0 % there; at the benchmark's 20 points (seed 11) it is better at
-worst, 2.2 % against 2.8 %, at M 42 and p_H 1.09 GPa, beyond the default case's reach.
-Over the 2000 r/min cycle (197 angles with |n| >= 0.1 on half-degree steps; the direct cycle
-gives the cold solves, see ``cycle``): median 0.32 %, worst 1.34 % (the cubic: 0.47 and
-1.97 %); ``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto a
-node the worst angles are within 0.3-0.6 %. What is left is not the resolution of the M
-axis alone: the cells' own n and h_c vary from one node to the next by the direct solve's
-discretisation noise (h_c by about 1e-4, which the Hermite turns into about 0.001 in n
-mid-cell). Cells solved without grid reuse along M (cold solves, three times the build
-time) were not better (worst 2.4 %), nor was an M axis twice as fine over the transition
-(tried with the cubic Hermite: worst 1.7 %). Against grid-converged load exponents
-(extrapolated fixed-node fits of 1025- and 2049-node films,
-``benchmarks/ehl_load_exponent.py``) at the eight half-degree angles where evaluator and
-direct solve differ most, the evaluator's K_oil is within 1.25-1.6 % and the direct solve's
-within 0.07-0.3 %; at the flank angles where n is -0.12 (128-130 deg) the evaluator is within
-0.15 % and the direct solve 1.0-1.2 % off. Before the U axis was refined the evaluator was up to
-5 % off on the flanks (one coarse U cell spans a factor 2.6 in U, and n has a sharp dip along
-ln U at fixed M).
+|n| >= 0.1 (``measure_error``; seeds 1 and 7, 40 points each, 37 with |n| >= 0.1 in each) the
+median is 0.14-0.16 % and the worst 2.2 and 2.0 %, at SRR 166 and 60 in the transition (M 1.3
+and 3.2); over 60 more points (seed 3) 0.17 % and 1.9 % (M 32, p_H 1.6 GPa), over the
+benchmark's 20 (seed 11) 0.13 % and 0.59 %; n is within 0.005-0.012 of the direct solve's
+(median 0.0007-0.0010). Before the solver's pair secants and the fit above, seed 3's worst was 8.9 %
+(M 40.5, p_H 1.5 GPa; the direct solve's own n was then 0.003-0.006 off there, see
+``PAIR_SECANT_H`` in the solver) and seed 11's 3.1 %. Over the 2000 r/min cycle (197 angles
+with |n| >= 0.1 on half-degree steps; the direct cycle gives the cold solves, see ``cycle``):
+median 0.32 %, worst 1.34 % (the cubic Hermite along ln M used before: 0.47 and 1.97 %);
+``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto a node the
+worst angles are within 0.3-0.6 %. What is left is not the resolution of the M axis alone:
+the cells' own n and h_c vary from one node to the next by the direct solve's discretisation
+noise (h_c by about 1e-4, which the Hermite turns into about 0.001 in n mid-cell; a fit to
+the slopes as above does not help in the transition, where n runs from 0.6 to -0.2 and back
+within four refined cells and the slopes' integral is not accurate enough). Cells solved
+without grid reuse along M (cold solves, three times the build time) were not better (worst
+2.4 %), nor was an M axis twice as fine over the transition (tried with the cubic Hermite:
+worst 1.7 %). Against grid-converged load exponents (extrapolated fixed-node fits of 1025-
+and 2049-node films, ``benchmarks/ehl_load_exponent.py``) at the eight half-degree angles
+where evaluator and direct solve differ most, the evaluator's K_oil is within 1.25-1.6 % and
+the direct solve's within 0.07-0.3 %; at the flank angles where n is -0.12 (128-130 deg) the
+evaluator is within 0.15 % and the direct solve 1.0-1.2 % off. Before the U axis was refined
+the evaluator was up to 5 % off on the flanks (one coarse U cell spans a factor 2.6 in U,
+and n has a sharp dip along ln U at fixed M).
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: about 100-120 CPU seconds of solves (117 lines of 29 cells, the
-cheapest at about 10 ms with the warm start along M, the transition's cells on 1025 nodes at
-about 0.05 s, the shear-thinned films at high U and SRR on 1025 or 2049 nodes at up to 0.4 s),
-so about a minute on two idle cores (49-61 s measured); the header records the build's own.
+it runs on two processes: about 135-160 CPU seconds of solves on this machine when it is
+idle (117 lines of 29 cells, the cheapest at about 10 ms with the warm start along M, the
+transition's cells on 1025 nodes at about 0.05 s, the shear-thinned films at high U and SRR on
+1025 or 2049 nodes at up to 0.4 s; the solver's pair secants in thin elastic films add about
+13 %, measured back to back), so 70-80 s on two idle cores, more than the minute aimed at;
+when the machine is busy the same build has taken 175-200 s. The header records the build's
+own.
 
 Outside the table:
 
@@ -128,6 +140,14 @@ SRR_RANGE = (0.0, 200.0, 9)
 # they continue the last solved cell along M (g linearly in ln M); evaluate() flags them
 # "clamped"
 P_CAP = 2.0e9
+# above the refined M segment (M 5.6-100, four cells of a factor 1.78 each, the elastic
+# regime where n varies slowly, 0.13-0.19) the evaluator fits the nodal g to the integrals of
+# the nodal slopes (_fit_to_slopes): there the cells' g scatter by about 1e-3 (Richardson
+# extrapolated h_c, grid correction 1-4 %) and their load exponents by about 5e-4 (the
+# solver's pair secants), and the quintic's derivative turns the scatter of g into up to
+# 0.006 in n mid-cell (4 % of K_oil at M 40, p_H 1.5 GPa) where the fit leaves 2 %
+FIT_SIGMA_G = 1e-3
+FIT_SIGMA_N = 5e-4
 # grid of the second attempt when a cell does not converge on the solver's own choice
 FALLBACK_NODES = 2049
 TABLE_NODES = "auto"  # the solver's grid choice, with Richardson extrapolation
@@ -135,7 +155,9 @@ INTERPOLATION = (
     "log_hc_ratio: quintic Hermite along ln M (nodal slopes from n_c, the Newton system's "
     "load exponent; nodal curvatures from their three-point differences) x cubic Hermite "
     "along ln U (three-point slopes; Catmull-Rom where uniform) x Catmull-Rom along ln(1 + "
-    "SRR); dh_c/dw from the derivative of the same interpolant; trilinear for "
+    "SRR); above the refined M segment the nodal log_hc_ratio first fitted by weighted least "
+    "squares to the integrals of the nodal slopes (sigma 1e-3 in g, 5e-4 in n; the last "
+    "refined node held); dh_c/dw from the derivative of the same interpolant; trilinear for "
     "log_hmin_ratio, log_pmax_ratio, traction_coefficient"
 )
 FIELDS = ("log_hc_ratio", "n_c", "log_hmin_ratio", "log_pmax_ratio", "traction_coefficient")
@@ -254,7 +276,10 @@ class FilmEvaluator:
                 L = self._G * (2.0 * math.exp(lnu[j])) ** 0.25
                 dln_moes[i, j] = _dln_moes(M, L)
         slope = -t[1] - dln_moes[:, :, None]
-        g = _pad(t[0], axes=(1, 2))
+        # above the refined M segment, the nodal g fitted to the nodal slopes
+        # (_fit_to_slopes); the last refined node is held
+        self.g_fitted = _fit_to_slopes(t[0], slope, lnm, self._m_seg[3])
+        g = _pad(self.g_fitted, axes=(1, 2))
         self._g = g.ravel().tolist()
         self._sg = _pad(slope, axes=(1, 2)).ravel().tolist()
         self._c1 = g.shape[2]
@@ -562,6 +587,50 @@ def _slope_difference_weights(ln_nodes):
                 (i + 1, a / (c * (a + c))),
             )
         )
+    return out
+
+
+def _fit_to_slopes(g, slope, ln_nodes, first, sigma_g=FIT_SIGMA_G, sigma_n=FIT_SIGMA_N):
+    """Nodal g (axis 0 along ln M) with the nodes after ``first`` refitted: weighted least
+    squares of the departures from the cells' g (standard deviation ``sigma_g``) and of the
+    differences of successive nodes from the integral of the slope over the cell
+    (``sigma_n`` times the cell width), where the slope is the cubic Hermite of the nodal
+    slopes and of their three-point curvatures (the quintic's), whose integral over a cell of
+    width h is h (s_0 + s_1)/2 + h^2 (c_0 - c_1)/12. Node ``first`` and those before it are
+    held. g that is consistent with its slopes (a quintic's own nodal data) is returned
+    unchanged."""
+    from scipy.linalg import solve_banded
+
+    g = np.asarray(g, dtype=float)
+    x = np.asarray(ln_nodes, dtype=float)
+    last = x.size - 1
+    if first >= last:
+        return g.copy()
+    curv = np.zeros_like(slope)
+    for i, pairs in enumerate(_slope_difference_weights(x)):
+        for j, c in pairs:
+            curv[i] += c * slope[j]
+    k = np.arange(first, last)  # the cells of the fit
+    h = (x[k + 1] - x[k])[:, None, None]
+    integral = h * (slope[k] + slope[k + 1]) / 2 + h * h * (curv[k] - curv[k + 1]) / 12
+    m = last - first + 1  # unknowns: nodes first..last, the first held by a large weight
+    wg = np.full(m, sigma_g**-2)
+    wg[0] = 1e12 * sigma_g**-2
+    wd = (sigma_n * h[:, 0, 0]) ** -2
+    ab = np.zeros((3, m))
+    ab[1] = wg
+    ab[1, :-1] += wd
+    ab[1, 1:] += wd
+    ab[0, 1:] = -wd
+    ab[2, :-1] = -wd
+    rhs = wg[:, None, None] * g[first:]
+    rhs[:-1] -= wd[:, None, None] * integral
+    rhs[1:] += wd[:, None, None] * integral
+    out = g.copy()
+    fit = solve_banded((1, 1), ab, rhs.reshape(m, -1)).reshape(rhs.shape)
+    ok = np.isfinite(fit).all(axis=0)  # a line with a missing cell is left as it is
+    out[first:][:, ok] = fit[:, ok]
+    out[first] = g[first]
     return out
 
 

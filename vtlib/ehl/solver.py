@@ -33,7 +33,8 @@ load, so the sawtooth it leaves in the derivative is +-0.002 in the load exponen
 against +-0.013-0.025 on nodes fixed in Hertz units), h_min's and the warm-start tangent along
 nodes fixed in Hertz units (which follow the outlet constriction). In thick films, where that
 derivative (one active set) is still a sawtooth in the load, the load exponents come from a
-secant instead (``extrapolate`` below).
+secant instead, and in thin elastic films (heavy load) h_c's from the secants of the
+Richardson pair (``extrapolate`` below).
 
 The computational domain adapts to the regime: the inlet spans 3.5 + 12 to 24 sqrt(2 H_est)
 Hertz half-widths (tens of them in the rigid-isoviscous regime, a few at heavy load), the
@@ -73,6 +74,27 @@ DERIVATIVE_BLEND_H = (2.5, 4.0)
 # 513 nodes; +-10 % leaves 0.002-0.006 in n against fits of 2049-node films on the same
 # physical grid (Newton: up to 0.014), and the rigid-isoviscous n = 1 within 0.0007
 SECANT_STEP = 0.10
+# Moes's Hertzian films below which the load exponent of h_c comes from the Richardson pair's
+# secants (_pair_secant_exponent), fully below the first, blended linearly up to the second.
+# In such thin elastic films the Newton derivative of each grid carries the pinned cavitation
+# node's sawtooth, the coarse partner's twice as large, and the extrapolation passes a third of
+# it on: the exponent jumped by up to +-0.01 (7 % of K_oil) between loads 2 % apart at M 30-60,
+# U 2.3e-11 (H 0.04-0.07), and was 0.003-0.006 off fits of 1025- and 2049-node films; the
+# pair's secants, each spanning about two teeth, leave +-0.0006 and are within 0.0011 of those
+# fits. Above the second the Newton pair is left: its sawtooth is +-0.0004 at H 0.1-0.3, and
+# the secant's own error, (SECANT_LOG_STEP^2/6) d^2 n/d(ln w)^2, is not small where n curves
+# (0.005 low at H 0.47, M 3.6, U 1e-13, against 0.0005 for the Newton pair)
+PAIR_SECANT_H = (0.05, 0.1)
+# and only where the coarse partner is in the asymptotic range for the secant: its weight is
+# further scaled from 0 to 1 as the fine grid's resolution of its solved film, sqrt(2 H_c)/dX,
+# rises between these two (the auto grid keeps it at 8 and more, FILM_NODES_PER_SQRT_2H). In
+# a shear-thinned film at M 56, SRR 200 on 2049 nodes, at 5.4, the coarse secant was 1.26
+# against the fine's 0.63 and the extrapolation 0.42, off the trend along M (0.55 at M 31.6);
+# the pair's secants were checked at 14-27
+PAIR_SECANT_RESOLUTION = (8.0, 12.0)
+# half-width of the pair's secants in ln w (symmetric, so that n's slope along ln w does not
+# enter)
+SECANT_LOG_STEP = 0.15
 MAX_AUTO_NODES = 2049
 # free nodes from which the Newton matrix is factorised in single precision (about 1.8 times
 # faster on 1000 free nodes; its steps are accurate to about 1e-6, see _lu_solve)
@@ -859,7 +881,11 @@ def solve_line_contact(
         their grid error is second order (through the piezoviscous-rigid transition; in
         thicker films, Moes's Hertzian film above ``DERIVATIVE_BLEND_H``, the load exponents
         come from a secant of two solves at +-``SECANT_STEP`` of the load on the fine grid's
-        physical nodes, blended in between; in the deepest part of the transition,
+        physical nodes, blended in between; in thin elastic films, Moes's Hertzian film
+        below ``PAIR_SECANT_H`` (heavy load), h_c's exponent comes from the secants of the
+        fine grid and of its partner over w exp(+-``SECANT_LOG_STEP``), extrapolated in the
+        same way, since there the pair's Newton derivatives carry the pinned cavitation
+        node's sawtooth, up to +-0.01 in the exponent; in the deepest part of the transition,
         Moes's Hertzian film within ``TRANSITION_H``, ``"auto"`` starts at 1025 nodes, as the
         257-node partner of 513 is not yet in the asymptotic range for the derivative), and the
         lambda ratio from that h_min. x, p, h, p_max, traction and the approach are those of
@@ -928,14 +954,16 @@ def solve_line_contact(
         n = st["n"]  # the previous solve needed a finer grid for its film: start there
     warm = previous  # on another grid, its pressure is interpolated onto the new one
     while True:
-        res = _solve_extrapolated(extrapolate, **dict(kw, lubricant=lub, n_nodes=n, previous=warm))
+        res = _solve_extrapolated(
+            extrapolate, exponents=False, **dict(kw, lubricant=lub, n_nodes=n, previous=warm)
+        )
         need = _film_nodes(res)
         if need <= n or n >= MAX_AUTO_NODES:
             break
         n = 2 * n - 1
         warm = res
     res._state["refined"] = n > n0
-    return res
+    return _pair_secant_exponent(res)
 
 
 def _default_lubricant(lubricant):
@@ -954,17 +982,20 @@ def _film_nodes(res):
     return _doubled_nodes(span, math.sqrt(2.0 * hc) / FILM_NODES_PER_SQRT_2H, MAX_AUTO_NODES)
 
 
-def _solve_extrapolated(extrapolate, **kw):
+def _solve_extrapolated(extrapolate, exponents=True, **kw):
     """One solve (``kw``: the arguments of :func:`_solve`) and, with ``extrapolate``, its
-    Richardson partner on every other node."""
+    Richardson partner on every other node. ``exponents=False`` leaves out the pair's secants
+    of elastic films (:func:`_pair_secant_exponent`; the caller applies them)."""
     n_nodes, previous = kw["n_nodes"], kw["previous"]
     if not extrapolate or kw["method"] == "plain" or n_nodes < 2 * MIN_NODES - 1:
         return _solve(**kw)
-    # where the secant alone gives the exponents, the fine grid's film derivative is not used
+    # where the thick film's secant alone gives the exponents, the fine grid's film
+    # derivative is not used (its load tangent starts the secant's solves)
     fine = _solve(
         **dict(kw, _derivatives="tangent" if _a_priori_secant_weight(kw) >= 1.0 else True)
     )
     s = _secant_weight(fine)
+    e = _pair_secant_weight(fine)
     st = fine._state
     X = st["X"]
     prev_st = previous._state if previous is not None else None
@@ -984,23 +1015,23 @@ def _solve_extrapolated(extrapolate, **kw):
     if delta is not None:
         Pc = np.maximum(fP + delta[0], 0.0)
         H0c = H0c + delta[1]
+    coarse_kw = dict(
+        kw,
+        n_nodes=grid[0].size,
+        previous=None,
+        # 1e-7 in pressure moves the coarse h_c by ~1e-8 relative, far below its weight in
+        # the extrapolation; it saves an iteration
+        tol=max(kw["tol"], 1e-7),
+        roughness=None,
+        method="newton",
+        _grid=grid,
+        _warm=(Pc, H0c),
+        # the coarse grid's load derivative enters only below the fine secant's films, and
+        # its load tangent starts the pair's secants
+        _derivatives=(s < 1.0 and e < 1.0) or ("tangent" if e > 0.0 else False),
+    )
     try:
-        coarse = _solve(
-            **dict(
-                kw,
-                n_nodes=grid[0].size,
-                previous=None,
-                # 1e-7 in pressure moves the coarse h_c by ~1e-8 relative, far below its
-                # weight in the extrapolation; it saves an iteration
-                tol=max(kw["tol"], 1e-7),
-                roughness=None,
-                method="newton",
-                _grid=grid,
-                _warm=(Pc, H0c),
-                # the coarse grid's load derivative enters only below the secant's films
-                _derivatives=s < 1.0,
-            )
-        )
+        coarse = _solve(**coarse_kw)
     except EHLConvergenceError:
         return fine
     cs = coarse._state
@@ -1032,7 +1063,10 @@ def _solve_extrapolated(extrapolate, **kw):
         n_min = (1.0 - s) * n_min + s * sec_min
     dh_c_dw = -n_c * h_c / w
     dh_min_dw = -n_min * h_min / w
-    return replace(
+    st["pair_weight"] = e  # the weight given to the pair's secants (the increment route's)
+    if e > 0.0:  # for _pair_secant_exponent (which clears it)
+        st["pair"] = (coarse, coarse_kw, dict(kw, previous=None), e, n_c)
+    res = replace(
         fine,
         h_c=h_c,
         h_min=h_min,
@@ -1042,6 +1076,26 @@ def _solve_extrapolated(extrapolate, **kw):
         iterations=fine.iterations + coarse.iterations,
         grid_correction=h_c / fine.h_c - 1.0,
     )
+    return _pair_secant_exponent(res) if exponents else res
+
+
+def _pair_secant_exponent(res):
+    """``res`` (a Richardson pair's result) with the load exponent of h_c of elastic films
+    (Moes's Hertzian film below ``PAIR_SECANT_H``) from the secants of the fine grid and of its
+    partner, each over w exp(+-SECANT_LOG_STEP) on its own physical nodes, extrapolated like
+    the film: n = (4 n_fine - n_coarse)/3, blended with the Newton pair's in between. Unchanged
+    where the weight is 0, where it was applied already, or if a secant's solve fails."""
+    pair = res._state.pop("pair", None)
+    if pair is None:
+        return res
+    coarse, coarse_kw, kw, e, n_newton = pair
+    f = (math.exp(SECANT_LOG_STEP), math.exp(-SECANT_LOG_STEP))
+    n_f = _secant_exponents(res, kw, f)[0]
+    n_k = _secant_exponents(coarse, coarse_kw, f)[0]
+    if n_f is None or n_k is None:
+        return res
+    n_c = (1.0 - e) * n_newton + e * (4.0 * n_f - n_k) / 3.0
+    return replace(res, dh_c_dw=-n_c * res.h_c / res.load_per_length)
 
 
 def _on_physical_nodes(base, load_ratio, extrapolate, derivatives=True):
@@ -1072,7 +1126,8 @@ def _on_physical_nodes(base, load_ratio, extrapolate, derivatives=True):
         _warm=(_pressure_on(grid[0], X, st["P"]), st["H0"]),
     )
     if extrapolate:
-        return _solve_extrapolated(True, **kw)
+        # h_c alone is wanted: not the pair's secants
+        return _solve_extrapolated(True, exponents=False, **kw)
     return _solve(**kw, _derivatives=derivatives)
 
 
@@ -1105,6 +1160,27 @@ def _blend_weight(M, L):
     return min(1.0, max(0.0, (_moes_hc_hertzian(M, L) - lo) / (hi - lo)))
 
 
+def _pair_secant_weight(fine):
+    """Weight of the pair's secants in the load exponent of h_c (:func:`_pair_secant_exponent`):
+    1 below PAIR_SECANT_H[0] (Moes's Hertzian film), 0 above PAIR_SECANT_H[1], linear
+    between, times the ramp of the fine grid's film resolution over PAIR_SECANT_RESOLUTION."""
+    if not math.isfinite(fine.moes_M):
+        return 0.0
+    e = _elastic_weight(fine.moes_M, fine.moes_L)
+    if e > 0.0:
+        X = fine._state["X"]
+        film = fine.h_c * fine.radius / fine.hertz_half_width**2
+        lo, hi = PAIR_SECANT_RESOLUTION
+        e *= min(1.0, max(0.0, (math.sqrt(2.0 * film) / (X[1] - X[0]) - lo) / (hi - lo)))
+    return e
+
+
+def _elastic_weight(M, L):
+    """The pair secant's weight for Moes's groups M, L (see :func:`_pair_secant_weight`)."""
+    lo, hi = PAIR_SECANT_H
+    return min(1.0, max(0.0, (hi - _moes_hc_hertzian(M, L)) / (hi - lo)))
+
+
 def _a_priori_secant_weight(kw):
     """:func:`_secant_weight` from the arguments of :func:`_solve` (0 where they are not
     valid: the solve raises)."""
@@ -1115,9 +1191,9 @@ def _a_priori_secant_weight(kw):
     return _blend_weight(*moes_groups(w, R, ep, ue, _default_lubricant(kw["lubricant"])))
 
 
-def _secant_exponents(fine, kw):
-    """Load exponents -d ln h/d ln w of h_c and h_min from solves at w (1 +- SECANT_STEP) on
-    the physical grid of ``fine``, each started from its load tangent; (None, None) if one
+def _secant_exponents(fine, kw, factors=(1.0 + SECANT_STEP, 1.0 - SECANT_STEP)):
+    """Load exponents -d ln h/d ln w of h_c and h_min from solves at w ``factors`` (up, down)
+    on the physical grid of ``fine``, each started from its load tangent; (None, None) if one
     fails."""
     st = fine._state
     if "dP_dw" not in st:
@@ -1125,7 +1201,7 @@ def _secant_exponents(fine, kw):
     w = fine.load_per_length
     X = st["X"]
     h = []
-    for f in (1.0 + SECANT_STEP, 1.0 - SECANT_STEP):
+    for f in factors:
         dw = w * (f - 1.0)
         # the same physical grid: a grid fixed in Hertz units would lengthen the inlet with
         # the load, and the truncated inlet's film with it
@@ -1152,7 +1228,7 @@ def _secant_exponents(fine, kw):
         except EHLConvergenceError:
             return None, None
         h.append((r.h_c, r.h_min))
-    span = math.log((1.0 + SECANT_STEP) / (1.0 - SECANT_STEP))
+    span = math.log(factors[0] / factors[1])
     return (
         -math.log(h[0][0] / h[1][0]) / span,
         -math.log(h[0][1] / h[1][1]) / span,

@@ -15,14 +15,19 @@ reported as computed, never clipped.
 
 The derivative comes from the solver (``route="newton"``: the implicit function theorem on
 the converged Newton system, Richardson extrapolated; in thick films, Moes's H above about
-2.5, a secant of two solves at +-10 % of the load, see ``solve_line_contact``) or from two
-solves at w (1 +- eps) (``route="increment"``). The increments follow the Newton route's
-path: for h_c on the base solution's nodes fixed in space (with its Richardson partner, except
-in the thick films of the secant), for h_min and the approach on its grid in Hertz units
-(``solve_line_contact`` says why). They agree within 0.1 % in elastic films (tests). In thick
-films a small increment measures the local slope of the discrete film, which carries the
-sawtooth of the pinned cavitation node: at eps = 1e-3 it can be a few % off the solver's
-value; at eps = 0.1 it is the secant's construction (tests).
+2.5, a secant of two solves at +-10 % of the load; in thin elastic films at heavy load,
+Moes's Hertzian film below 0.1, h_c's from the secants of both grids of the Richardson pair
+over w exp(+-0.15); see ``solve_line_contact``) or from two solves at w (1 +- eps)
+(``route="increment"``). The increments follow the Newton route's path: for h_c on the base
+solution's nodes fixed in space (with its Richardson partner, except in the thick films of
+the secant; in the thin films of the pair's secants the two grids' load exponents from the
+same two solves are extrapolated, as there), for h_min and the approach on its grid in Hertz
+units (``solve_line_contact`` says why). They agree within 0.1 % in elastic films (tests).
+In thick films and in the thin films of heavy load a small increment measures the local slope
+of the discrete film, which carries the sawtooth of the pinned cavitation node: at eps = 1e-3
+it can be a few % off the solver's value (3-5 % at M 40-43, p_H 1.5 GPa); an increment that
+spans the sawtooth, eps = 0.1 (thick films: the secant's construction) or 0.15 (thin films),
+agrees within 1 % (tests).
 """
 
 from __future__ import annotations
@@ -100,4 +105,18 @@ def oil_film_stiffness(
 
         return {"central": r.h_c, "minimum": r.h_min, "approach": -approach(r)}[definition]
 
-    return -L * 2 * eps * w / (q(rp) - q(rm))
+    k = -L * 2 * eps * w / (q(rp) - q(rm))
+    e = base._state.get("pair_weight", 0.0) if definition == "central" and pair else 0.0
+    if e > 0.0:
+        # thin elastic films: as the Newton route, the load exponents of the two grids of
+        # the pair from the same two solves, extrapolated (4 n_fine - n_coarse)/3, blended
+        span = math.log((1 + eps) / (1 - eps))
+
+        def grids(r):  # (fine, coarse) h_c of an extrapolated result
+            fine = r.h_c / (1.0 + r.grid_correction)
+            return fine, 4.0 * fine - 3.0 * r.h_c
+
+        (fp, cp), (fm, cm) = grids(rp), grids(rm)
+        n = (4.0 * math.log(fm / fp) - math.log(cm / cp)) / (3.0 * span)
+        k = (1.0 - e) * k + e * L * w / (n * base.h_c)
+    return k
