@@ -107,7 +107,8 @@ def oil_film_stiffness(
 
     k = -L * 2 * eps * w / (q(rp) - q(rm))
     e = base._state.get("pair_weight", 0.0) if definition == "central" and pair else 0.0
-    if e > 0.0:
+    # (an increment whose coarse partner failed carries no grid correction: k as it is)
+    if e > 0.0 and all(math.isfinite(r.grid_correction) for r in (rp, rm)):
         # thin elastic films: as the Newton route, the load exponents of the two grids of
         # the pair from the same two solves, extrapolated (4 n_fine - n_coarse)/3, blended
         span = math.log((1 + eps) / (1 - eps))
