@@ -1015,6 +1015,13 @@ def _solve_extrapolated(extrapolate, exponents=True, **kw):
     if delta is not None:
         Pc = np.maximum(fP + delta[0], 0.0)
         H0c = H0c + delta[1]
+    # the coarse grid's load derivative enters the Newton pair's exponents (not in the thick
+    # films of the fine secant, nor where the pair's secants alone give them); its load
+    # tangent starts the pair's secants
+    if s < 1.0 and e < 1.0:
+        coarse_derivatives = True
+    else:
+        coarse_derivatives = "tangent" if e > 0.0 else False
     coarse_kw = dict(
         kw,
         n_nodes=grid[0].size,
@@ -1026,9 +1033,7 @@ def _solve_extrapolated(extrapolate, exponents=True, **kw):
         method="newton",
         _grid=grid,
         _warm=(Pc, H0c),
-        # the coarse grid's load derivative enters only below the fine secant's films, and
-        # its load tangent starts the pair's secants
-        _derivatives=(s < 1.0 and e < 1.0) or ("tangent" if e > 0.0 else False),
+        _derivatives=coarse_derivatives,
     )
     try:
         coarse = _solve(**coarse_kw)
