@@ -233,6 +233,61 @@ def test_u_refine_cells_outside_the_m_band_are_filled_along_u():
     assert sum(_catmull_rom(0.3)[0]) == pytest.approx(1.0)
 
 
+def test_lines_beyond_the_sliding_bound_are_continued_along_srr():
+    from vtlib.ehl.evaluator import _fill_along_srr, build_table
+
+    # a field quadratic in the SRR index: the trailing holes take its own values
+    k = np.arange(6.0)
+    t = np.empty((2, 3, 2, 6))
+    t[...] = (0.5 * k * k - 2.0 * k + 3.0)[None, None, None, :]
+    want = t.copy()
+    t[:, :, 0, 4:] = np.nan
+    t[:, :, 1, 3:] = np.nan
+    _fill_along_srr(t)
+    assert np.allclose(t, want, atol=1e-12)
+    # a small build: on each U line the SRR nodes are solved up to the second one past the
+    # node at which U SRR reaches the bound (nodes 0, 2.77, 13.2, 52.4, 200; U 1e-12,
+    # 3.2e-12, 1e-11 and a bound of 3e-11: 5 + 4 + 4 lines of the 15), the others
+    # continued, none left NaN
+    table, header = build_table(
+        ehl.load_lubricant(),
+        E_PRIME,
+        m_range=(1.0, 4.0, 2),
+        m_refine=None,
+        u_range=(1e-12, 1e-11, 3),
+        u_refine=None,
+        u_refine_m_band=None,
+        srr_range=(0.0, 200.0, 5),
+        u_slide_max=3e-11,
+        workers=1,
+    )
+    assert header["lines solved (U, SRR)"].startswith("13 of 15")
+    assert header["axes"]["sliding number U SRR max"] == 3e-11
+    assert np.all(np.isfinite(table))
+    for j in (1, 2):  # U 3.2e-12 and 1e-11: node 4 continues nodes 1-3
+        line = table[:, :, j, :]
+        assert np.allclose(line[..., 4], 3 * line[..., 3] - 3 * line[..., 2] + line[..., 1])
+    with pytest.raises(ValueError, match="u_slide_max"):
+        build_table(ehl.load_lubricant(), E_PRIME, u_slide_max=-1.0)
+
+
+def test_evaluator_clamps_srr_at_the_sliding_bound(ev):
+    # beyond U SRR = u_slide_max (sliding speeds no cam reaches) SRR is held at the bound and
+    # the state flagged; inside, nothing is flagged
+    lub, ep = ev.lubricant, ev.e_prime
+    R, u = 0.01, 5.0
+    U = lub.eta0 * u / (ep * R)
+    us_bound = ev.u_slide_max / U * u
+    w = 2e5
+    inside = ev.evaluate(w, R, u, 0.9 * us_bound)
+    at = ev.evaluate(w, R, u, us_bound * (1.0 - 1e-12))
+    beyond = ev.evaluate(w, R, u, 3.0 * us_bound)
+    assert inside.flag == "" and at.flag == ""
+    assert beyond.flag == "clamped"
+    assert beyond.h_c == pytest.approx(at.h_c, rel=1e-9)
+    assert beyond.dh_c_dw == pytest.approx(at.dh_c_dw, rel=1e-9)
+
+
 def test_evaluator_rigid_isoviscous_continuation(ev):
     # below the table's load range h ~ 1/w exactly, K_oil = w L/h
     s1 = ev.evaluate(1.0, 0.05, 10.0, 0.0)

@@ -35,57 +35,77 @@ U and SRR do not depend on w), so dh_c_dw is consistent with h_c (the dynamics u
 Jacobian of delta = delta_d(F) - h_c(F)). In the piezoviscous-rigid regime h_c rises slightly
 with load there, so dh_c_dw > 0 and K_oil = -L/dh_c_dw < 0: a physical result, kept.
 
-Domain (default axes): M 0.01-100, U 3e-14-6e-11, SRR 0-200, Hertz pressure up to P_CAP
-(2 GPa). The default case (300-4000 r/min, 0.5x-2x the default viscosity, the rigid
-train's loads up to 2.5x, |u_e| floored at 0.05 m/s) reaches M 0.03-102, U 1.0e-13-3.8e-11,
-SRR 0.3-147, p_H up to 0.9 GPa (M above 100 only at 2.5x the rigid-train load).
+Domain (default axes): M 0.01-100, U 3e-14-6e-11, SRR 0-200, Hertz pressure up to P_CAP (2
+GPa), and the sliding number U_s = eta0 |u_s|/(E' R) = U SRR up to U_SLIDE_MAX (4e-10). The
+default case (300-4000 r/min, 0.5x-2x the default viscosity, the rigid train's loads up to
+2.5x, |u_e| floored at 0.05 m/s) reaches M 0.03-102, U 1.0e-13-4.7e-11, SRR 0.3-147, U_s up
+to 1.8e-10 (at 2000 r/min 4.6e-11 and U 1.2e-11, both at the nose: u_s 5.2 m/s, R 6.1 mm),
+p_H up to 0.9 GPa (M above 100 only at 2.5x the rigid-train load). The corner of the box
+beyond U_SLIDE_MAX (high U with high SRR, i.e. sliding speeds of hundreds of m/s at cam
+radii: U 6e-11 with SRR 200 is u_s of 4.5 km/s at R = 20 mm) is left out: no cam reaches it,
+and its strongly shear-thinned films were the costliest quarter of the build and the
+evaluator's worst interpolation (load exponent n from 0.23 to 0.94 over SRR 26-200 at M 3.2,
+U 2.7e-11: up to 6 % of K_oil mid-cell, h_c up to 1.2 %).
 
 The cells are solved by ``solve_line_contact`` with its defaults: the grid follows the
 solved film (``n_nodes="auto"``), h_c and h_min are Richardson extrapolated to zero spacing
 and their load exponents extrapolated too, or taken from a secant in thick films (the
 solver's docstring), so a cell is within about 0.1 % of the grid-converged film. Measured
 against direct solves at random points inside the domain (``measure_error``; seeds 1 and 7,
-40 points each), h_c has a median error of 0.024-0.042 % and a worst of 0.44 and 0.34 %; the
+40 points each), h_c has a median error of 0.028-0.037 % and a worst of 0.30 and 0.50 %; the
 header of the committed table states its own check. Over the default 2000 r/min cycle the
-worst is 0.1 % (notebook 03).
+worst is 0.14 % (notebook 03). At the log-midpoints of the SRR cells, with M and U on nodes
+(420 points inside the domain, ``benchmarks/ehl_evaluator_midcells.py``), the worst is
+0.73 %.
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
-transition at M about 1-2.5, where h_c rises with load). Over the random points with
-|n| >= 0.1 (``measure_error``; seeds 1 and 7, 40 points each, 37 with |n| >= 0.1 in each) the
-median is 0.14-0.16 % and the worst 2.2 and 2.0 %, at SRR 166 and 60 in the transition (M 1.3
-and 3.2); over 60 more points (seed 3) 0.17 % and 1.9 % (M 32, p_H 1.6 GPa), over the
-benchmark's 20 (seed 11) 0.13 % and 0.59 %; n is within 0.005-0.012 of the direct solve's
-(median 0.0007-0.0010). Before the solver's pair secants and the fit above, seed 3's worst was 8.9 %
-(M 40.5, p_H 1.5 GPa; the direct solve's own n was then 0.003-0.006 off there, see
-``PAIR_SECANT_H`` in the solver) and seed 11's 3.1 %. Over the 2000 r/min cycle (197 angles
-with |n| >= 0.1 on half-degree steps; the direct cycle gives the cold solves, see ``cycle``):
-median 0.32 %, worst 1.34 % (the cubic Hermite along ln M used before: 0.47 and 1.97 %);
-``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto a node the
-worst angles are within 0.3-0.6 %. What is left is not the resolution of the M axis alone:
-the cells' own n and h_c vary from one node to the next by the direct solve's discretisation
-noise (h_c by about 1e-4, which the Hermite turns into about 0.001 in n mid-cell; a fit to
-the slopes as above does not help in the transition, where n runs from 0.6 to -0.2 and back
-within four refined cells and the slopes' integral is not accurate enough). Cells solved
-without grid reuse along M (cold solves, three times the build time) were not better (worst
-2.4 %), nor was an M axis twice as fine over the transition (tried with the cubic Hermite:
-worst 1.7 %). Against grid-converged load exponents (extrapolated fixed-node fits of 1025-
-and 2049-node films, ``benchmarks/ehl_load_exponent.py``) at the eight half-degree angles
-where evaluator and direct solve differ most, the evaluator's K_oil is within 1.25-1.6 % and
-the direct solve's within 0.07-0.3 %; at the flank angles where n is -0.12 (128-130 deg) the
-evaluator is within 0.15 % and the direct solve 1.0-1.2 % off. Before the U axis was refined
-the evaluator was up to 5 % off on the flanks (one coarse U cell spans a factor 2.6 in U,
-and n has a sharp dip along ln U at fixed M).
+transition at M about 1-2.5, where h_c rises with load). Over the random points with |n| >=
+0.1 (``measure_error``; seeds 1 and 7, 40 points each, 38 and 35 with |n| >= 0.1) the median
+is 0.08-0.18 % and the worst 1.3 and 2.2 %; n is within 0.006-0.008 of the direct solve's
+(median 0.0005-0.0012). Before the solver's pair secants and the fit above, a 60-point
+seed's worst was 8.9 % (M 40.5, p_H 1.5 GPa; the direct solve's own n was then 0.003-0.006
+off there, see ``PAIR_SECANT_H`` in the solver). Random points miss the narrow features: at
+the log-midpoints of the SRR cells with M and U on nodes (the 364 of the 420 points above
+with |n| >= 0.1) the median is 0.06 % and the worst 6.5 %, 6 % of the points above 1 %; the
+benchmark's random seed 11 has one such point (5 %, M 2.5, U 2.7e-11, SRR 0.15). The worst
+are in the first SRR cells at high U and M 2-5, where n, at 0.11-0.14 (so that 0.007 of n is
+6 % of K_oil), varies along SRR faster than one cell follows: at M 2.7, U 2.3e-11 it is flat
+from SRR 0 to 0.2 and rises by 0.013 to SRR 0.94; at U 6e-11 it has a bump (0.107 at SRR 0,
+0.121 at 0.5, 0.113 at 0.94). A finer SRR axis would need the evaluator's SRR interpolation
+on non-uniform nodes and more lines (an axis of 17 nodes everywhere, tried: build time
+doubled, random-point worst 1.5 % but the cycle's 1.75 %). Over the 2000 r/min cycle (197
+angles with |n| >= 0.1 on half-degree steps; the direct cycle gives the cold solves, see
+``cycle``): median 0.32 %, worst 1.34 % (the cubic Hermite along ln M used before: 0.47 and
+1.97 %); ``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto a
+node the worst angles are within 0.3-0.6 %. What is left is not the resolution of the M axis
+alone: the cells' own n and h_c vary from one node to the next by the direct solve's
+discretisation noise (h_c by about 1e-4, which the Hermite turns into about 0.001 in n mid-
+cell; a fit to the slopes as above does not help in the transition, where n runs from 0.6 to
+-0.2 and back within four refined cells and the slopes' integral is not accurate enough).
+Cells solved without grid reuse along M (``reuse_grid=False``, a quarter more build time)
+were not better over the cycle (worst 2.75 %; the cold direct solves' n itself jumps by
+about 0.003 where the auto grid switches from 513 to 1025 nodes in the transition), although
+at the nodes they agree with cold solves where the reused grids leave up to 0.005 in n
+(0.025 at U 2.3e-11, SRR 200), nor was an M axis twice as fine over the transition (tried
+with the cubic Hermite: worst 1.7 %). Against grid-converged load exponents (extrapolated
+fixed-node fits of 1025- and 2049-node films, ``benchmarks/ehl_load_exponent.py``) at the
+eight half-degree angles where evaluator and direct solve differ most, the evaluator's K_oil
+is within 1.25-1.6 % and the direct solve's within 0.07-0.3 %; at the flank angles where n
+is -0.12 (128-130 deg) the evaluator is within 0.15 % and the direct solve 1.0-1.2 % off.
+Before the U axis was refined the evaluator was up to 5 % off on the flanks (one coarse U
+cell spans a factor 2.6 in U, and n has a sharp dip along ln U at fixed M).
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: about 135-160 CPU seconds of solves on this machine when it is
-idle (117 lines of 29 cells, the cheapest at about 10 ms with the warm start along M, the
-transition's cells on 1025 nodes at about 0.05 s, the shear-thinned films at high U and SRR on
-1025 or 2049 nodes at up to 0.4 s; the solver's pair secants in thin elastic films add about
-13 %, measured back to back), so 70-80 s on two idle cores, more than the minute aimed at;
-when the machine is busy the same build has taken 175-200 s. The header records the build's
-own.
+it runs on two processes: about 130 CPU seconds of solves on this machine when it is idle
+(107 of the 117 lines of 29 cells, the others beyond U_SLIDE_MAX; the cheapest cells at
+about 10 ms with the warm start along M, the transition's cells on 1025 nodes at about
+0.05 s, the shear-thinned films at high U and SRR on 1025 nodes at up to 0.2 s; the
+solver's pair secants in thin elastic films add about 13 %, measured back to back), so
+65-70 s on two idle cores: still a little over the minute aimed at. Measured back to back,
+all 117 lines took 92 s (169 CPU s) and the 107 took 67 s (130 CPU s); when the machine is
+busy a build has taken two to three times as long. The header records the build's own.
 
 Outside the table:
 
@@ -96,8 +116,9 @@ Outside the table:
   nose and u_e passes through zero twice): the film is evaluated at |u_e| = floor, flag
   ``"entrainment floor"``. This stands in for the squeeze film that keeps the real film finite
   at the crossings (the direct solver has the squeeze term); it never raises mid-cycle;
-- U above U_hi or M above M_hi, SRR above its range: clamped to the edge, flag
-  ``"clamped"`` (beyond M_hi, g is held, so h_c follows Moes's load dependence);
+- U above U_hi or M above M_hi, SRR above its range or U SRR above U_SLIDE_MAX: clamped to
+  the edge (SRR to U_SLIDE_MAX / U), flag ``"clamped"`` (beyond M_hi, g is held, so h_c
+  follows Moes's load dependence);
 - w <= 0: every quantity NaN, flag ``"unloaded"``.
 """
 
@@ -136,6 +157,14 @@ U_REFINE = (U_RANGE[0] * (U_RANGE[1] / U_RANGE[0]) ** 0.5, U_RANGE[1], 2)
 # their cells are the Catmull-Rom interpolant of the coarse U nodes (_fill_along_u)
 U_REFINE_M_BAND = (10**-0.75, 10**1.25)
 SRR_RANGE = (0.0, 200.0, 9)
+# the sliding number U_s = eta0 |u_s|/(E' R) = U SRR that the table covers: twice the largest
+# the default case reaches over its region (1.8e-10: 4.6e-11 at 2000 r/min, times 2 for
+# 4000 r/min and 2 for twice the viscosity), i.e. u_s of 46 m/s at the default cam's nose
+# radius (6.1 mm) with the default oil. The lines beyond it (high U with high SRR: sliding
+# speeds no cam reaches, and a quarter of the solves' cost) are not solved but for the first
+# two SRR nodes past it (the interpolation stencils of the points inside reach them);
+# evaluate() clamps SRR to U_SLIDE_MAX / U and flags "clamped"
+U_SLIDE_MAX = 4.0e-10
 # cells whose Hertz pressure exceeds this are not solved (the default case reaches 0.9 GPa):
 # they continue the last solved cell along M (g linearly in ln M); evaluate() flags them
 # "clamped"
@@ -286,6 +315,9 @@ class FilmEvaluator:
         self._c0 = g.shape[1] * g.shape[2]
         self._eta0 = lub.eta0
         self._tau0 = lub.tau0
+        # the sliding number U SRR the table covers (tables made before it had none)
+        slide = ax.get("sliding number U SRR max")
+        self.u_slide_max = math.inf if slide is None else float(slide)
 
     _moes_H = staticmethod(_moes_H)
 
@@ -431,6 +463,9 @@ class FilmEvaluator:
         M = wp / math.sqrt(2.0 * U)
         L = self._G * (2.0 * U) ** 0.25
         srr = us / u
+        slide_clamped = U * srr > self.u_slide_max
+        if slide_clamped:
+            srr = self.u_slide_max / U
         cm = _coordinate(math.log(M), self._x0[0], self._dx[0], self._m_seg)
         rigid = cm < 0.0
         M_eval = M
@@ -447,7 +482,7 @@ class FilmEvaluator:
         lmin, lpmax, mu = self._lookup(idx, frac)
         b = math.sqrt(8.0 * w * R / (math.pi * ep))
         p_h = 2.0 * w / (math.pi * b)
-        if (out[0] and cm > 0.0) or out[1] or out[2] or p_h > P_CAP:
+        if (out[0] and cm > 0.0) or out[1] or out[2] or slide_clamped or p_h > P_CAP:
             flags.append("clamped")
         # h_c = R sqrt(2U) H_Moes(M, L) exp(g)
         H, dlnH = _moes_H_slope(M_eval, L)
@@ -750,6 +785,17 @@ def _fill_along_u(table, ln_u, coarse):
         table[:, :, j, :][hole] = est[hole]
 
 
+def _fill_along_srr(table):
+    """Fill the NaN cells of ``table`` (fields x M x U x SRR) that follow three finite ones
+    along the (uniform) ln(1 + SRR) axis by quadratic extrapolation, node after node
+    (f_k = 3 f_k-1 - 3 f_k-2 + f_k-3, as :func:`_pad`), in place."""
+    for k in range(3, table.shape[3]):
+        prev = table[..., k - 3 : k]
+        hole = np.isnan(table[..., k]) & np.all(np.isfinite(prev), axis=-1)
+        est = 3.0 * prev[..., 2] - 3.0 * prev[..., 1] + prev[..., 0]
+        table[..., k][hole] = est[hole]
+
+
 def build_table(
     lubricant,
     e_prime,
@@ -759,12 +805,17 @@ def build_table(
     u_refine=U_REFINE,
     u_refine_m_band=U_REFINE_M_BAND,
     srr_range=SRR_RANGE,
+    u_slide_max=U_SLIDE_MAX,
     n_nodes=TABLE_NODES,
     progress=False,
     workers=2,
 ):
     """Build the evaluator table by direct solves (warm-started along M), one table line
-    per task on ``workers`` processes (1: in this process). Returns (table, header)."""
+    per task on ``workers`` processes (1: in this process). Returns (table, header).
+
+    The lines (U, SRR) with U times the SRR node two below theirs at or above ``u_slide_max``
+    (the sliding number U SRR the table covers) are not solved: their cells continue the
+    solved ones along ln(1 + SRR) (:func:`_fill_along_srr`); ``None``: every line solved."""
     ep = V.positive("e_prime", e_prime, "Pa")
     lub = lubricant
     m_ax = {"M": list(m_range), "M refine": None if m_refine is None else list(m_refine)}
@@ -772,13 +823,22 @@ def build_table(
     u_ax = {"U": list(u_range), "U refine": None if u_refine is None else list(u_refine)}
     Us = axis_nodes(u_ax, "U")
     Ss = np.expm1(np.linspace(0.0, math.log1p(srr_range[1]), srr_range[2]))
-    table = np.empty((len(FIELDS), Ms.size, Us.size, Ss.size))
+    if u_slide_max is not None:
+        # SRR nodes 0 to 2 are solved on every line (U times node 0 is 0)
+        u_slide_max = V.positive("u_slide_max", u_slide_max, "(sliding number eta0 u_s/(E' R))")
+    table = np.full((len(FIELDS), Ms.size, Us.size, Ss.size), np.nan)
     fine, failed = [], []
     t0 = time.perf_counter()
     # the lines of fast speed and high slide-to-roll ratio need the finest grids: first, so
     # that the pool's two processes finish together
     jobs = sorted(
-        ((j, k) for j in range(Us.size) for k in range(Ss.size)), key=lambda t: -(t[0] + t[1])
+        (
+            (j, k)
+            for j in range(Us.size)
+            for k in range(Ss.size)
+            if u_slide_max is None or k <= 1 or Us[j] * Ss[k - 2] < u_slide_max
+        ),
+        key=lambda t: -(t[0] + t[1]),
     )
     # the U nodes of the coarse axis, and the M cells solved on the lines of the others
     Uc = axis_nodes({"U": list(u_range)}, "U")
@@ -806,7 +866,12 @@ def build_table(
         fine += f
         failed += x
         cpu += c
+    # the lines beyond the sliding bound: first along SRR on the lines solved over all M
+    # (the coarse U nodes), then the refined U nodes' cells outside their M band along U,
+    # then along SRR what is left
+    _fill_along_srr(table)
     _fill_along_u(table, np.log(Us), coarse_u)
+    _fill_along_srr(table)
     seconds = time.perf_counter() - t0
     if progress:
         print(
@@ -828,6 +893,7 @@ def build_table(
             if u_refine_m_band is None
             else list(u_refine_m_band),
             "SRR": [srr_range[0], srr_range[1], srr_range[2]],
+            "sliding number U SRR max": u_slide_max,
             "spacing": "uniform in ln M and ln U (mean speed; on each, the cells between "
             "the two refine nodes divided into its count), and in ln(1 + SRR)",
             "Hertz pressure cap [Pa]": P_CAP,
@@ -837,6 +903,8 @@ def build_table(
         "film is too thin for the spacing; Richardson extrapolation of h_c, h_min and their "
         "load derivatives with the solve on every other node",
         "cells per grid size (nodes: cells)": dict(sorted(grids.items(), key=lambda t: int(t[0]))),
+        "lines solved (U, SRR)": f"{len(jobs)} of {Us.size * Ss.size}; the others, beyond "
+        "the sliding number U SRR max, continued along ln(1 + SRR) by quadratic extrapolation",
         f"cells solved on the fallback grid of {FALLBACK_NODES} nodes (M, U, SRR)": fine,
         "cells not converged, continued from the previous M (M, U, SRR)": failed,
         "lubricant": _lubricant_dict(lub),
@@ -855,9 +923,9 @@ def build_table(
 
 def measure_error(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
     """Relative errors of h_c and K_oil against direct solves at random points inside the
-    table (uniform in the table coordinates, Hertz pressure below P_CAP, |u_e| above the
-    floor), and the consistency of dh_c_dw with a central difference of the evaluator's own
-    h_c (relative step 1e-4).
+    table (uniform in the table coordinates, Hertz pressure below P_CAP, the sliding number
+    U SRR below the table's bound, |u_e| above the floor), and the consistency of dh_c_dw
+    with a central difference of the evaluator's own h_c (relative step 1e-4).
 
     K_oil's relative error is unbounded where the load exponent n = -d ln h_c/d ln w crosses
     zero (piezoviscous-rigid regime): it is given over the points with |n| >= 0.1, and the
@@ -874,6 +942,8 @@ def measure_error(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
         if _hertz_pressure(M, U, ep) > P_CAP:
             continue
         srr = math.expm1(rng.uniform(0.0, math.log1p(ax["SRR"][1])))
+        if U * srr > ev.u_slide_max:
+            continue
         # a radius that keeps |u_e| above the entrainment floor (the answer in these groups
         # does not depend on R): floor points are a rule, not an interpolation error
         r_floor = 1.01 * ev.entrainment_floor * lub.eta0 / (U * ep)
@@ -921,7 +991,8 @@ def error_statement(err):
     wa = err["h_c worst at"]
     return (
         f"h_c against direct solves at {err['points']} random points (seed {err['seed']}) "
-        f"inside the table: median {100 * err['h_c median']:.2g} %, worst "
+        "inside the table's domain (Hertz pressure up to the cap, the sliding number U SRR "
+        f"up to its bound): median {100 * err['h_c median']:.2g} %, worst "
         f"{100 * err['h_c max']:.2g} % (at M = {wa['M']:.3g}, U = {wa['U']:.3g}, "
         f"SRR = {wa['SRR']:.3g}, p_H = {wa['p_H [Pa]'] / 1e9:.2g} GPa); worst "
         f"{100 * err['h_c max where p_H <= 1 GPa (the default case' + chr(39) + 's reach)']:.2g} "

@@ -1,0 +1,119 @@
+"""The fast evaluator between its SRR nodes: the interpolation error along ln(1 + SRR) alone.
+
+Run from the repository root: ``python benchmarks/ehl_evaluator_midcells.py`` (about a
+minute on two processes). Random points rarely land where a field has a narrow feature, so
+this audit places them where the interpolation is least accurate along one axis: at the
+log-midpoints of every SRR cell, with M and U on table nodes (every fourth M node of the
+table's 29, and the nine coarse U nodes), inside the table's domain (Hertz pressure up to
+the cap, the sliding number U SRR up to its bound). Each point is a cold direct solve with
+the solver's defaults, compared with the evaluator at the same M, U, SRR. It prints, for h_c
+and for K_oil (where |n| >= 0.1; K_oil's relative error is that of the load exponent n), the
+median and worst relative error, the share of points above 1 %, the worst error per SRR
+cell and the five worst points.
+"""
+
+import os
+
+# one BLAS thread (see benchmarks/ehl.py); must be set before numpy loads
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import math  # noqa: E402
+import time  # noqa: E402
+from concurrent.futures import ProcessPoolExecutor  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from vtlib.ehl import load_lubricant  # noqa: E402
+from vtlib.ehl.evaluator import (  # noqa: E402
+    P_CAP,
+    _hertz_pressure,
+    _solve_point,
+    axis_nodes,
+    film_evaluator,  # noqa: E402
+)
+from vtlib.ehl.solver import EHLConvergenceError  # noqa: E402
+
+E_PRIME = 206e9 / (1 - 0.3**2)
+LUB = load_lubricant()
+EV = film_evaluator(LUB, E_PRIME)
+AX = EV.header["axes"]
+
+
+def srr_midpoints():
+    edges = np.linspace(0.0, math.log1p(AX["SRR"][1]), AX["SRR"][2])
+    return np.expm1(0.5 * (edges[1:] + edges[:-1]))
+
+
+def solve_line(mu):
+    """Direct solves at the SRR midpoints of one (M, U) node pair inside the domain:
+    (M, U, SRR, n, h_c) rows; a point whose solve does not converge is left out."""
+    M, U = mu
+    rows = []
+    for srr in srr_midpoints():
+        if _hertz_pressure(M, U, E_PRIME) > P_CAP or U * srr > EV.u_slide_max:
+            continue
+        try:
+            r, (w, _, _, _) = _solve_point(M, U, srr, LUB, E_PRIME)
+        except EHLConvergenceError:
+            continue
+        rows.append((M, U, srr, -r.dh_c_dw * w / r.h_c, r.h_c))
+    return rows
+
+
+def evaluate(M, U, srr):
+    """The evaluator's (n, h_c) at (M, U, SRR), at R = 20 mm with u_e = 1 m/s scaled so
+    that |u_e| stays above the entrainment floor (the answer depends on M, U, SRR only)."""
+    u = 1.0
+    R = LUB.eta0 * u / (E_PRIME * U)
+    w = M * math.sqrt(2.0 * U) * E_PRIME * R
+    s = EV.evaluate(w, R, u, srr * u)
+    assert "floor" not in s.flag and "clamped" not in s.flag, s.flag
+    # h_c scales with R: back to R = 20 mm, the direct solves' radius
+    return -s.dh_c_dw * w / s.h_c, s.h_c * 0.02 / R
+
+
+def main():
+    m_all = axis_nodes(AX, "M")
+    ms = m_all[2::4]
+    us = axis_nodes({"U": AX["U"]}, "U")
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        rows = sum(pool.map(solve_line, [(M, U) for M in ms for U in us]), [])
+    e_h, e_k, worst = [], [], []
+    cells = {}
+    mids = srr_midpoints()
+    for M, U, srr, n, hc in rows:
+        ne, he = evaluate(M, U, srr)
+        e_h.append(abs(hc / he - 1.0))
+        if abs(n) >= 0.1:
+            e = abs(n / ne - 1.0)
+            e_k.append(e)
+            c = int(np.argmin(np.abs(mids - srr)))
+            cells[c] = max(cells.get(c, 0.0), e)
+            worst.append((e, M, U, srr, n, ne))
+    e_h, e_k = np.array(e_h), np.array(e_k)
+    print(
+        f"{len(rows)} points (M nodes {', '.join(f'{m:.3g}' for m in ms)}; the 9 coarse U "
+        f"nodes; SRR cell midpoints) in {time.perf_counter() - t0:.0f} s"
+    )
+    print(
+        f"  h_c: median {100 * np.median(e_h):.3f} %, worst {100 * e_h.max():.2f} %, "
+        f"above 1 %: {100 * np.mean(e_h > 0.01):.0f} % of the points"
+    )
+    print(
+        f"  K_oil ({e_k.size} points with |n| >= 0.1): median {100 * np.median(e_k):.2f} %, "
+        f"worst {100 * e_k.max():.2f} %, above 1 %: {100 * np.mean(e_k > 0.01):.0f} % of them"
+    )
+    print("  K_oil worst per SRR cell [%]:")
+    for c in sorted(cells):
+        print(f"    SRR {mids[c]:8.3g}: {100 * cells[c]:.2f}")
+    print("  five worst K_oil points:")
+    for e, M, U, srr, n, ne in sorted(worst, reverse=True)[:5]:
+        print(
+            f"    M {M:.3g}, U {U:.3g}, SRR {srr:.3g}: n direct {n:.4f}, evaluator {ne:.4f} "
+            f"({100 * e:.2f} %)"
+        )
+
+
+if __name__ == "__main__":
+    main()
