@@ -249,19 +249,22 @@ def test_lines_beyond_the_sliding_bound_are_continued_along_srr():
     # node at which U SRR reaches the bound (nodes 0, 2.77, 13.2, 52.4, 200; U 1e-12,
     # 3.2e-12, 1e-11 and a bound of 3e-11: 5 + 4 + 4 lines of the 15), the others
     # continued, none left NaN
-    table, header = build_table(
-        ehl.load_lubricant(),
-        E_PRIME,
+    small = dict(
         m_range=(1.0, 4.0, 2),
         m_refine=None,
         u_range=(1e-12, 1e-11, 3),
         u_refine=None,
         u_refine_m_band=None,
         srr_range=(0.0, 200.0, 5),
-        u_slide_max=3e-11,
         workers=1,
     )
+    table, header = build_table(ehl.load_lubricant(), E_PRIME, u_slide_max=3e-11, **small)
     assert header["lines solved (U, SRR)"].startswith("13 of 15")
+    # the solved lines are those of the unbounded build, cell for cell
+    full, _ = build_table(ehl.load_lubricant(), E_PRIME, u_slide_max=None, **small)
+    solved = np.ones(table.shape[2:], bool)
+    solved[1, 4] = solved[2, 4] = False
+    assert np.array_equal(table[:, :, solved], full[:, :, solved])
     assert header["axes"]["sliding number U SRR max"] == 3e-11
     assert np.all(np.isfinite(table))
     for j in (1, 2):  # U 3.2e-12 and 1e-11: node 4 continues nodes 1-3
