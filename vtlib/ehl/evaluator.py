@@ -1006,7 +1006,10 @@ def error_statement(err):
         f"within {err['load exponent n max abs error']:.2g} (median "
         f"{err['load exponent n median abs error']:.2g}); dh_c_dw is the derivative of the "
         "evaluator's own h_c (difference check: "
-        f"{err['dh_c_dw vs difference of own h_c, max abs error in n']:.1g} in n)."
+        f"{err['dh_c_dw vs difference of own h_c, max abs error in n']:.1g} in n). Random "
+        "points rarely land where n varies fastest: benchmarks/ehl_evaluator_midcells.py "
+        "measures the evaluator between its SRR nodes (for the default oil's table K_oil is "
+        "up to 6.5 % off there, in the first SRR cells at U above 1e-11, and h_c within 0.73 %)."
     )
 
 
