@@ -74,18 +74,19 @@ are in the first SRR cells at high U and M 2-5, where n, at 0.11-0.14 (so that 0
 from SRR 0 to 0.2 and rises by 0.013 to SRR 0.94; at U 6e-11 it has a bump (0.107 at SRR 0,
 0.121 at 0.5, 0.113 at 0.94). A finer SRR axis would need the evaluator's SRR interpolation
 on non-uniform nodes and more lines (an axis of 17 nodes everywhere, tried: build time
-doubled, random-point worst 1.5 % but the cycle's 1.75 %). Over the 2000 r/min cycle (197
-angles with |n| >= 0.1 on half-degree steps; the direct cycle gives the cold solves, see
-``cycle``): median 0.32 %, worst 1.34 % (the cubic Hermite along ln M used before: 0.47 and
-1.97 %); ``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto a
-node the worst angles are within 0.3-0.6 %. What is left is not the resolution of the M axis
-alone: the cells' own n and h_c vary from one node to the next by the direct solve's
-discretisation noise (h_c by about 1e-4, which the Hermite turns into about 0.001 in n mid-
-cell; a fit to the slopes as above does not help in the transition, where n runs from 0.6 to
--0.2 and back within four refined cells and the slopes' integral is not accurate enough).
-Cells solved without grid reuse along M (``reuse_grid=False``, a quarter more build time)
-were not better over the cycle (worst 2.75 %; the cold direct solves' n itself jumps by
-about 0.003 where the auto grid switches from 513 to 1025 nodes in the transition), although
+doubled, the mid-cell worst 3.5 % and random-point worst 1.0-2.0 %, but the cycle's worst
+1.75 %). Over the 2000 r/min cycle (197 angles with |n| >= 0.1 on half-degree steps; the
+direct cycle gives the cold solves, see ``cycle``): median 0.32 %, worst 1.34 % (the cubic
+Hermite along ln M used before: 0.47 and 1.97 %); ``benchmarks/ehl_koil_error_sources.py``
+splits this by axis: with M moved onto a node the worst angles are within 0.3-0.6 %. What is
+left is not the resolution of the M axis alone: the cells' own n and h_c vary from one node
+to the next by the direct solve's discretisation noise (h_c by about 1e-4, which the Hermite
+turns into about 0.001 in n mid- cell; a fit to the slopes as above does not help in the
+transition, where n runs from 0.6 to -0.2 and back within four refined cells and the slopes'
+integral is not accurate enough). Cells solved without grid reuse along M
+(``reuse_grid=False``, a quarter more build time) were not better over the cycle (worst 2.4
+%; the cold direct solves' n itself jumps by about 0.001, and h_c by 5e-4, where the auto
+grid switches from 513 to 1025 nodes in the transition, M 1.05-1.08 at U 9.5e-12), although
 at the nodes they agree with cold solves where the reused grids leave up to 0.005 in n
 (0.025 at U 2.3e-11, SRR 200), nor was an M axis twice as fine over the transition (tried
 with the cubic Hermite: worst 1.7 %). Against grid-converged load exponents (extrapolated
