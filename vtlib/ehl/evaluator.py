@@ -81,7 +81,7 @@ Hermite along ln M used before: 0.47 and 1.97 %); ``benchmarks/ehl_koil_error_so
 splits this by axis: with M moved onto a node the worst angles are within 0.3-0.6 %. What is
 left is not the resolution of the M axis alone: the cells' own n and h_c vary from one node
 to the next by the direct solve's discretisation noise (h_c by about 1e-4, which the Hermite
-turns into about 0.001 in n mid- cell; a fit to the slopes as above does not help in the
+turns into about 0.001 in n mid-cell; a fit to the slopes as above does not help in the
 transition, where n runs from 0.6 to -0.2 and back within four refined cells and the slopes'
 integral is not accurate enough). Cells solved without grid reuse along M
 (``reuse_grid=False``, a quarter more build time) were not better over the cycle (worst 2.4
