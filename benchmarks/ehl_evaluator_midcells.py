@@ -1,15 +1,20 @@
-"""The fast evaluator between its SRR nodes: the interpolation error along ln(1 + SRR) alone.
+"""The fast evaluator between its nodes: the interpolation error along each table axis alone.
 
-Run from the repository root: ``python benchmarks/ehl_evaluator_midcells.py`` (about a
-minute on two processes). Random points rarely land where a field has a narrow feature, so
-this audit places them where the interpolation is least accurate along one axis: at the
-log-midpoints of every SRR cell, with M and U on table nodes (every fourth M node of the
-table's 29, and the nine coarse U nodes), inside the table's domain (Hertz pressure up to
-the cap, the sliding number U SRR up to its bound). Each point is a cold direct solve with
-the solver's defaults, compared with the evaluator at the same M, U, SRR. It prints, for h_c
-and for K_oil (where |n| >= 0.1; K_oil's relative error is that of the load exponent n), the
-median and worst relative error, the share of points above 1 %, the worst error per SRR
-cell and the five worst points.
+Run from the repository root: ``python benchmarks/ehl_evaluator_midcells.py`` (two to three
+minutes on two processes). Random points rarely land where a field has a narrow feature, so
+this audit places them where the interpolation is least accurate along one axis, the other
+two on table nodes:
+
+1. at the log-midpoints of every SRR cell (M every fourth node of the table's 29, the nine
+   coarse U nodes);
+2. at the log-midpoints of every M cell (the nine coarse U nodes, three SRR nodes);
+3. at the log-midpoints of every U cell (M every fourth node, three SRR nodes);
+
+all inside the table's domain (Hertz pressure up to the cap, the sliding number U SRR up to
+its bound). Each point is a cold direct solve with the solver's defaults, compared with the
+evaluator at the same M, U, SRR. It prints, for h_c and for K_oil (where |n| >= 0.1; K_oil's
+relative error is that of the load exponent n), the median and worst relative error, the
+share of points above 1 %, the worst error per cell and the five worst points.
 """
 
 import os
@@ -39,17 +44,21 @@ EV = film_evaluator(LUB, E_PRIME)
 AX = EV.header["axes"]
 
 
+def midpoints(ln_nodes):
+    """The log-midpoints of the cells between ``ln_nodes`` (logarithms of nodes)."""
+    return np.exp(0.5 * (ln_nodes[1:] + ln_nodes[:-1]))
+
+
 def srr_midpoints():
     edges = np.linspace(0.0, math.log1p(AX["SRR"][1]), AX["SRR"][2])
     return np.expm1(0.5 * (edges[1:] + edges[:-1]))
 
 
-def solve_line(mu):
-    """Direct solves at the SRR midpoints of one (M, U) node pair inside the domain:
-    (M, U, SRR, n, h_c) rows; a point whose solve does not converge is left out."""
-    M, U = mu
+def solve_points(points):
+    """Direct solves at (M, U, SRR) points inside the domain: (M, U, SRR, n, h_c) rows; a
+    point whose solve does not converge is left out."""
     rows = []
-    for srr in srr_midpoints():
+    for M, U, srr in points:
         if _hertz_pressure(M, U, E_PRIME) > P_CAP or U * srr > EV.u_slide_max:
             continue
         try:
@@ -72,30 +81,24 @@ def evaluate(M, U, srr):
     return -s.dh_c_dw * w / s.h_c, s.h_c * 0.02 / R
 
 
-def main():
-    m_all = axis_nodes(AX, "M")
-    ms = m_all[2::4]
-    us = axis_nodes({"U": AX["U"]}, "U")
+def audit(name, lines, pool, axis, key):
+    """Solve ``lines`` (lists of (M, U, SRR) points, one task each) and print the
+    evaluator's errors; ``key`` gives a point's cell (its midpoint on ``axis``) for the
+    per-cell worst."""
     t0 = time.perf_counter()
-    with ProcessPoolExecutor(max_workers=2) as pool:
-        rows = sum(pool.map(solve_line, [(M, U) for M in ms for U in us]), [])
-    e_h, e_k, worst = [], [], []
-    cells = {}
-    mids = srr_midpoints()
+    rows = sum(pool.map(solve_points, lines), [])
+    e_h, e_k, worst, cells = [], [], [], {}
     for M, U, srr, n, hc in rows:
         ne, he = evaluate(M, U, srr)
         e_h.append(abs(hc / he - 1.0))
         if abs(n) >= 0.1:
             e = abs(n / ne - 1.0)
             e_k.append(e)
-            c = int(np.argmin(np.abs(mids - srr)))
+            c = key(M, U, srr)
             cells[c] = max(cells.get(c, 0.0), e)
             worst.append((e, M, U, srr, n, ne))
     e_h, e_k = np.array(e_h), np.array(e_k)
-    print(
-        f"{len(rows)} points (M nodes {', '.join(f'{m:.3g}' for m in ms)}; the 9 coarse U "
-        f"nodes; SRR cell midpoints) in {time.perf_counter() - t0:.0f} s"
-    )
+    print(f"{name}: {len(rows)} points in {time.perf_counter() - t0:.0f} s")
     print(
         f"  h_c: median {100 * np.median(e_h):.3f} %, worst {100 * e_h.max():.2f} %, "
         f"above 1 %: {100 * np.mean(e_h > 0.01):.0f} % of the points"
@@ -104,14 +107,53 @@ def main():
         f"  K_oil ({e_k.size} points with |n| >= 0.1): median {100 * np.median(e_k):.2f} %, "
         f"worst {100 * e_k.max():.2f} %, above 1 %: {100 * np.mean(e_k > 0.01):.0f} % of them"
     )
-    print("  K_oil worst per SRR cell [%]:")
-    for c in sorted(cells):
-        print(f"    SRR {mids[c]:8.3g}: {100 * cells[c]:.2f}")
+    print(f"  K_oil worst per cell, by the cell's midpoint {axis}:")
+    items = sorted(cells.items())
+    for i in range(0, len(items), 6):
+        print("    " + ", ".join(f"{c:.3g}: {100 * v:.2f} %" for c, v in items[i : i + 6]))
     print("  five worst K_oil points:")
     for e, M, U, srr, n, ne in sorted(worst, reverse=True)[:5]:
         print(
             f"    M {M:.3g}, U {U:.3g}, SRR {srr:.3g}: n direct {n:.4f}, evaluator {ne:.4f} "
             f"({100 * e:.2f} %)"
+        )
+
+
+def main():
+    m_all = axis_nodes(AX, "M")
+    u_all = axis_nodes(AX, "U")
+    ms = m_all[2::4]
+    us = axis_nodes({"U": AX["U"]}, "U")
+    s_nodes = np.expm1(np.linspace(0.0, math.log1p(AX["SRR"][1]), AX["SRR"][2]))
+    s_few = s_nodes[[0, 3, 6]]
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        mids = srr_midpoints()
+        audit(
+            "1. between the SRR nodes (M every fourth node, the 9 coarse U nodes)",
+            [[(M, U, s) for s in mids] for M in ms for U in us],
+            pool,
+            "SRR",
+            lambda M, U, s: float(mids[int(np.argmin(np.abs(mids - s)))]),
+        )
+        m_mid = midpoints(np.log(m_all))
+        audit(
+            "2. between the M nodes (the 9 coarse U nodes; SRR "
+            + ", ".join(f"{s:.3g}" for s in s_few)
+            + ")",
+            [[(M, U, s) for M in m_mid] for U in us for s in s_few],
+            pool,
+            "M",
+            lambda M, U, s: float(m_mid[int(np.argmin(np.abs(np.log(m_mid / M))))]),
+        )
+        u_mid = midpoints(np.log(u_all))
+        audit(
+            "3. between the U nodes (M every fourth node; SRR "
+            + ", ".join(f"{s:.3g}" for s in s_few)
+            + ")",
+            [[(M, U, s) for U in u_mid] for M in ms for s in s_few],
+            pool,
+            "U",
+            lambda M, U, s: float(u_mid[int(np.argmin(np.abs(np.log(u_mid / U))))]),
         )
 
 

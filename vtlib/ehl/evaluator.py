@@ -54,9 +54,10 @@ solver's docstring), so a cell is within about 0.1 % of the grid-converged film.
 against direct solves at random points inside the domain (``measure_error``; seeds 1 and 7,
 40 points each), h_c has a median error of 0.028-0.037 % and a worst of 0.30 and 0.50 %; the
 header of the committed table states its own check. Over the default 2000 r/min cycle the
-worst is 0.14 % (notebook 03). At the log-midpoints of the SRR cells, with M and U on nodes
-(420 points inside the domain, ``benchmarks/ehl_evaluator_midcells.py``), the worst is
-0.73 %.
+worst is 0.14 % (notebook 03). Between the nodes of one axis with the other two on nodes
+(``benchmarks/ehl_evaluator_midcells.py``, inside the domain) the worst is 0.73 % between the
+SRR nodes (420 points), 0.32 % between the M nodes (668) and 0.16 % between the U nodes
+(224).
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
@@ -65,37 +66,49 @@ transition at M about 1-2.5, where h_c rises with load). Over the random points 
 is 0.08-0.18 % and the worst 1.3 and 2.2 %; n is within 0.006-0.008 of the direct solve's
 (median 0.0005-0.0012). Before the solver's pair secants and the fit above, a 60-point
 seed's worst was 8.9 % (M 40.5, p_H 1.5 GPa; the direct solve's own n was then 0.003-0.006
-off there, see ``PAIR_SECANT_H`` in the solver). Random points miss the narrow features: at
-the log-midpoints of the SRR cells with M and U on nodes (the 364 of the 420 points above
-with |n| >= 0.1) the median is 0.06 % and the worst 6.5 %, 6 % of the points above 1 %; the
-benchmark's random seed 11 has one such point (5 %, M 2.5, U 2.7e-11, SRR 0.15). The worst
-are in the first SRR cells at high U and M 2-5, where n, at 0.11-0.14 (so that 0.007 of n is
-6 % of K_oil), varies along SRR faster than one cell follows: at M 2.7, U 2.3e-11 it is flat
-from SRR 0 to 0.2 and rises by 0.013 to SRR 0.94; at U 6e-11 it has a bump (0.107 at SRR 0,
-0.121 at 0.5, 0.113 at 0.94). A finer SRR axis would need the evaluator's SRR interpolation
-on non-uniform nodes and more lines (an axis of 17 nodes everywhere, tried: build time
-doubled, the mid-cell worst 3.5 % and random-point worst 1.0-2.0 %, but the cycle's worst
-1.75 %). Over the 2000 r/min cycle (197 angles with |n| >= 0.1 on half-degree steps; the
-direct cycle gives the cold solves, see ``cycle``): median 0.32 %, worst 1.34 % (the cubic
-Hermite along ln M used before: 0.47 and 1.97 %); ``benchmarks/ehl_koil_error_sources.py``
-splits this by axis: with M moved onto a node the worst angles are within 0.3-0.6 %. What is
-left is not the resolution of the M axis alone: the cells' own n and h_c vary from one node
-to the next by the direct solve's discretisation noise (h_c by about 1e-4, which the Hermite
-turns into about 0.001 in n mid-cell; a fit to the slopes as above does not help in the
-transition, where n runs from 0.6 to -0.2 and back within four refined cells and the slopes'
-integral is not accurate enough). Cells solved without grid reuse along M
-(``reuse_grid=False``, a quarter more build time) were not better over the cycle (worst 2.4
-%; the cold direct solves' n itself jumps by about 0.001, and h_c by 5e-4, where the auto
-grid switches from 513 to 1025 nodes in the transition, M 1.05-1.08 at U 9.5e-12), although
-at the nodes they agree with cold solves where the reused grids leave up to 0.005 in n
-(0.025 at U 2.3e-11, SRR 200), nor was an M axis twice as fine over the transition (tried
-with the cubic Hermite: worst 1.7 %). Against grid-converged load exponents (extrapolated
-fixed-node fits of 1025- and 2049-node films, ``benchmarks/ehl_load_exponent.py``) at the
-eight half-degree angles where evaluator and direct solve differ most, the evaluator's K_oil
-is within 1.25-1.6 % and the direct solve's within 0.07-0.3 %; at the flank angles where n
-is -0.12 (128-130 deg) the evaluator is within 0.15 % and the direct solve 1.0-1.2 % off.
-Before the U axis was refined the evaluator was up to 5 % off on the flanks (one coarse U
-cell spans a factor 2.6 in U, and n has a sharp dip along ln U at fixed M).
+off there, see ``PAIR_SECANT_H`` in the solver). Random points miss the narrow features, and
+``benchmarks/ehl_evaluator_midcells.py`` places points between the nodes of one axis with
+the other two on nodes. Between the M nodes (555 points with |n| >= 0.1: the nine coarse U
+nodes, SRR 0, 6.3 and 52) the median is 0.35 % and the worst 13 %, 17 % of the points above
+1 %; in the piezoviscous-rigid transition (M 0.5-2) 44 % of them are above 1 %, the worst at
+U of 9e-12 and above (11-13 %; 3-4 % at lower U). There the direct solves' own h_c along M
+and their Newton load exponent disagree: at U 9e-12, SRR 0, M 0.87-0.95 the difference
+quotient of h_c over 1 % steps of M gives n 0.005-0.009 below the Newton n (the cells'
+discretisation error changes with the load through the adapted domain), and an interpolant
+that honours both the nodal h_c and the nodal n bends between the nodes; the Newton n is the
+one that agrees with grid-converged fixed-node fits (see below), and a fit of g to the
+slopes over the whole M axis (as above M 5.6) made the cycle's worst 8.5 %. Between the U
+nodes (200 points) the median is 0.05 % and the worst 4.8 % (M 1.5, in the transition).
+Between the SRR nodes (364 of the 420 points with |n| >= 0.1) the median is 0.06 % and the
+worst 6.5 %, 6 % of the points above 1 %; the benchmark's random seed 11 has one such point
+(5 %, M 2.5, U 2.7e-11, SRR 0.15). The worst are in the first SRR cells at high U and M 2-5,
+where n, at 0.11-0.14 (so that 0.007 of n is 6 % of K_oil), varies along SRR faster than one
+cell follows: at M 2.7, U 2.3e-11 it is flat from SRR 0 to 0.2 and rises by 0.013 to SRR
+0.94; at U 6e-11 it has a bump (0.107 at SRR 0, 0.121 at 0.5, 0.113 at 0.94). A finer SRR
+axis would need the evaluator's SRR interpolation on non-uniform nodes and more lines (an
+axis of 17 nodes everywhere, tried: build time doubled, the mid-cell worst 3.5 % and random-
+point worst 1.0-2.0 %, but the cycle's worst 1.75 %). Over the 2000 r/min cycle (197 angles
+with |n| >= 0.1 on half-degree steps; the direct cycle gives the cold solves, see
+``cycle``): median 0.32 %, worst 1.34 % (the cubic Hermite along ln M used before: 0.47 and
+1.97 %); ``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto a
+node the worst angles are within 0.3-0.6 %. What is left is not the resolution of the M axis
+alone: the cells' own n and h_c vary from one node to the next by the direct solve's
+discretisation noise (h_c by about 1e-4, which the Hermite turns into about 0.001 in n mid-
+cell; a fit to the slopes as above does not help in the transition, where n runs from 0.6 to
+-0.2 and back within four refined cells and the slopes' integral is not accurate enough).
+Cells solved without grid reuse along M (``reuse_grid=False``, a quarter more build time)
+were not better over the cycle (worst 2.4 %; the cold direct solves' n itself jumps by about
+0.001, and h_c by 5e-4, where the auto grid switches from 513 to 1025 nodes in the
+transition, M 1.05-1.08 at U 9.5e-12), although at the nodes they agree with cold solves
+where the reused grids leave up to 0.005 in n (0.025 at U 2.3e-11, SRR 200), nor was an M
+axis twice as fine over the transition (tried with the cubic Hermite: worst 1.7 %). Against
+grid-converged load exponents (extrapolated fixed-node fits of 1025- and 2049-node films,
+``benchmarks/ehl_load_exponent.py``) at the eight half-degree angles where evaluator and
+direct solve differ most, the evaluator's K_oil is within 1.25-1.6 % and the direct solve's
+within 0.07-0.3 %; at the flank angles where n is -0.12 (128-130 deg) the evaluator is
+within 0.15 % and the direct solve 1.0-1.2 % off. Before the U axis was refined the
+evaluator was up to 5 % off on the flanks (one coarse U cell spans a factor 2.6 in U, and n
+has a sharp dip along ln U at fixed M).
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
@@ -1009,8 +1022,9 @@ def error_statement(err):
         "evaluator's own h_c (difference check: "
         f"{err['dh_c_dw vs difference of own h_c, max abs error in n']:.1g} in n). Random "
         "points rarely land where n varies fastest: benchmarks/ehl_evaluator_midcells.py "
-        "measures the evaluator between its SRR nodes (for the default oil's table K_oil is "
-        "up to 6.5 % off there, in the first SRR cells at U above 1e-11, and h_c within 0.73 %)."
+        "measures the evaluator between the nodes of each axis (for the default oil's table "
+        "K_oil is up to 13 % off between the M nodes in the piezoviscous-rigid transition at "
+        "U of 9e-12 and above, and up to 6.5 % between the SRR nodes; h_c is within 0.73 %)."
     )
 
 
