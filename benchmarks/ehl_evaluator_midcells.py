@@ -81,10 +81,10 @@ def evaluate(M, U, srr):
     return -s.dh_c_dw * w / s.h_c, s.h_c * 0.02 / R
 
 
-def audit(name, lines, pool, axis, key):
-    """Solve ``lines`` (lists of (M, U, SRR) points, one task each) and print the
-    evaluator's errors; ``key`` gives a point's cell (its midpoint on ``axis``) for the
-    per-cell worst."""
+def audit(name, lines, pool, axis, mids):
+    """Solve ``lines`` (lists of (M, U, SRR) points, one task each, along the axis numbered
+    ``axis``: 0 M, 1 U, 2 SRR) and print the evaluator's errors, with the worst per cell
+    (``mids``: the cells' midpoints on that axis)."""
     t0 = time.perf_counter()
     rows = sum(pool.map(solve_points, lines), [])
     e_h, e_k, worst, cells = [], [], [], {}
@@ -94,7 +94,7 @@ def audit(name, lines, pool, axis, key):
         if abs(n) >= 0.1:
             e = abs(n / ne - 1.0)
             e_k.append(e)
-            c = key(M, U, srr)
+            c = float(mids[int(np.argmin(np.abs(np.log(mids / (M, U, srr)[axis]))))])
             cells[c] = max(cells.get(c, 0.0), e)
             worst.append((e, M, U, srr, n, ne))
     e_h, e_k = np.array(e_h), np.array(e_k)
@@ -107,7 +107,7 @@ def audit(name, lines, pool, axis, key):
         f"  K_oil ({e_k.size} points with |n| >= 0.1): median {100 * np.median(e_k):.2f} %, "
         f"worst {100 * e_k.max():.2f} %, above 1 %: {100 * np.mean(e_k > 0.01):.0f} % of them"
     )
-    print(f"  K_oil worst per cell, by the cell's midpoint {axis}:")
+    print(f"  K_oil worst per cell, by the cell's midpoint {('M', 'U', 'SRR')[axis]}:")
     items = sorted(cells.items())
     for i in range(0, len(items), 6):
         print("    " + ", ".join(f"{c:.3g}: {100 * v:.2f} %" for c, v in items[i : i + 6]))
@@ -126,34 +126,31 @@ def main():
     us = axis_nodes({"U": AX["U"]}, "U")
     s_nodes = np.expm1(np.linspace(0.0, math.log1p(AX["SRR"][1]), AX["SRR"][2]))
     s_few = s_nodes[[0, 3, 6]]
+    m_mid = midpoints(np.log(m_all))
+    u_mid = midpoints(np.log(u_all))
+    s_mid = srr_midpoints()
+    few = ", ".join(f"{s:.3g}" for s in s_few)
     with ProcessPoolExecutor(max_workers=2) as pool:
-        mids = srr_midpoints()
         audit(
             "1. between the SRR nodes (M every fourth node, the 9 coarse U nodes)",
-            [[(M, U, s) for s in mids] for M in ms for U in us],
+            [[(M, U, s) for s in s_mid] for M in ms for U in us],
             pool,
-            "SRR",
-            lambda M, U, s: float(mids[int(np.argmin(np.abs(mids - s)))]),
+            2,
+            s_mid,
         )
-        m_mid = midpoints(np.log(m_all))
         audit(
-            "2. between the M nodes (the 9 coarse U nodes; SRR "
-            + ", ".join(f"{s:.3g}" for s in s_few)
-            + ")",
+            f"2. between the M nodes (the 9 coarse U nodes; SRR {few})",
             [[(M, U, s) for M in m_mid] for U in us for s in s_few],
             pool,
-            "M",
-            lambda M, U, s: float(m_mid[int(np.argmin(np.abs(np.log(m_mid / M))))]),
+            0,
+            m_mid,
         )
-        u_mid = midpoints(np.log(u_all))
         audit(
-            "3. between the U nodes (M every fourth node; SRR "
-            + ", ".join(f"{s:.3g}" for s in s_few)
-            + ")",
+            f"3. between the U nodes (M every fourth node; SRR {few})",
             [[(M, U, s) for U in u_mid] for M in ms for s in s_few],
             pool,
-            "U",
-            lambda M, U, s: float(u_mid[int(np.argmin(np.abs(np.log(u_mid / U))))]),
+            1,
+            u_mid,
         )
 
 
