@@ -75,8 +75,10 @@ U of 9e-12 and above (11-13 %; 3-4 % at lower U). There the direct solves' own h
 and their Newton load exponent disagree: at U 9e-12, SRR 0, M 0.87-0.95 the difference
 quotient of h_c over 1 % steps of M gives n 0.005-0.009 below the Newton n (the cells'
 discretisation error changes with the load through the adapted domain), and an interpolant
-that honours both the nodal h_c and the nodal n bends between the nodes; the Newton n is the
-one that agrees with grid-converged fixed-node fits (see below), and a fit of g to the
+that honours both the nodal h_c and the nodal n bends between the nodes; against the grid-
+converged load exponent there (fixed-node fits of 1025- and 2049-node films, extrapolated: n
+0.1058 at M 0.931, U 9e-12, SRR 0) the direct solve is 2.4 % off and the evaluator 7.5 %, so
+part of the 11 % the audit shows at that point is the direct solve's, and a fit of g to the
 slopes over the whole M axis (as above M 5.6) made the cycle's worst 8.5 %. Between the U
 nodes (200 points) the median is 0.05 % and the worst 4.8 % (M 1.5, in the transition).
 Between the SRR nodes (364 of the 420 points with |n| >= 0.1) the median is 0.06 % and the
