@@ -882,12 +882,11 @@ def build_table(
         fine += f
         failed += x
         cpu += c
-    # the lines beyond the sliding bound: first along SRR on the lines solved over all M
-    # (the coarse U nodes), then the refined U nodes' cells outside their M band along U,
-    # then along SRR what is left
+    # the lines beyond the sliding bound along SRR (on every line solved over some M: the
+    # coarse U nodes complete), then the refined U nodes' cells outside their M band along U
+    # from those complete coarse lines
     _fill_along_srr(table)
     _fill_along_u(table, np.log(Us), coarse_u)
-    _fill_along_srr(table)
     seconds = time.perf_counter() - t0
     if progress:
         print(
