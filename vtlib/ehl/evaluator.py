@@ -110,7 +110,13 @@ direct solve differ most, the evaluator's K_oil is within 1.25-1.6 % and the dir
 within 0.07-0.3 %; at the flank angles where n is -0.12 (128-130 deg) the evaluator is
 within 0.15 % and the direct solve 1.0-1.2 % off. Before the U axis was refined the
 evaluator was up to 5 % off on the flanks (one coarse U cell spans a factor 2.6 in U, and n
-has a sharp dip along ln U at fixed M).
+has a sharp dip along ln U at fixed M). At the film states of the default case's simulated
+cycles (``benchmarks/ehl_evaluator_speeds.py``: 300, 1300, 2300, 3200 and 4000 r/min, 0.5 deg
+steps, the EHL regime, direct solves at the same inputs) the median per angle is 0.1-0.8 % and
+the worst 4-8 % (M 0.9-2.6: the transition, and the first SRR cell at U above 1e-11), 5-41 %
+of the angles with |n| >= 0.1 above 1 %; the regime median of K_oil, which can fall where n
+is small, is within 0.1-1.7 % at four of the speeds and 12 % low at 1300 r/min (n 0.06 at the
+median angle), the harmonic mean within 0.35 % at all five; h_c within 0.3 %.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
