@@ -291,6 +291,22 @@ def test_evaluator_clamps_srr_at_the_sliding_bound(ev):
     assert beyond.dh_c_dw == pytest.approx(at.dh_c_dw, rel=1e-9)
 
 
+def test_evaluator_film_is_even_in_the_sliding_speed(ev):
+    # h_c and its load derivative depend on u_s through |u_s| and smoothly (the Eyring shear
+    # enters squared), so their slope along u_s is zero at u_s = 0: the change from u_s = 0
+    # grows as u_s^2 (a factor 4 when u_s doubles; a slope left at zero sliding gives 2).
+    # A flank state of the default cam at 4000 r/min (M 2.6, U 1.9e-11), where n varies
+    # along SRR within the table's first SRR cell
+    lub, ep = ev.lubricant, ev.e_prime
+    R, U, M = 0.02, 1.9e-11, 2.6
+    u = U * ep * R / lub.eta0
+    w = M * math.sqrt(2.0 * U) * ep * R
+    for field in ("h_c", "dh_c_dw"):
+        f0, f1, f2 = (getattr(ev.evaluate(w, R, u, k * 1e-3 * u), field) for k in (0, 1, 2))
+        assert f1 != f0
+        assert (f2 - f0) / (f1 - f0) == pytest.approx(4.0, rel=0.05)
+
+
 def test_evaluator_rigid_isoviscous_continuation(ev):
     # below the table's load range h ~ 1/w exactly, K_oil = w L/h
     s1 = ev.evaluate(1.0, 0.05, 10.0, 0.0)

@@ -330,9 +330,11 @@ class FilmEvaluator:
         # above the refined M segment, the nodal g fitted to the nodal slopes
         # (_fit_to_slopes); the last refined node is held
         self.g_fitted = _fit_to_slopes(t[0], slope, lnm, self._m_seg[3])
-        g = _pad(self.g_fitted, axes=(1, 2))
+        # the fields are even in u_s, so their slope along SRR is zero at SRR = 0: the layer
+        # below it mirrors the first node above
+        g = _pad(self.g_fitted, axes=(1, 2), even_low=(2,))
         self._g = g.ravel().tolist()
-        self._sg = _pad(slope, axes=(1, 2)).ravel().tolist()
+        self._sg = _pad(slope, axes=(1, 2), even_low=(2,)).ravel().tolist()
         self._c1 = g.shape[2]
         self._c0 = g.shape[1] * g.shape[2]
         self._eta0 = lub.eta0
@@ -544,13 +546,15 @@ def _catmull_rom(t):
     )
 
 
-def _pad(a, axes):
+def _pad(a, axes, even_low=()):
     """The array with one quadratically extrapolated layer on both faces of each of ``axes``
     (f_-1 = 3 f_0 - 3 f_1 + f_2): Catmull-Rom slopes at the edges become second-order
-    one-sided."""
+    one-sided. On the low face of the axes in ``even_low`` (a field even about its first
+    node) the layer mirrors the second node (f_-1 = f_1): the Catmull-Rom slope there is
+    zero."""
     for axis in axes:
         a = np.moveaxis(a, axis, 0)
-        lo = 3.0 * a[0] - 3.0 * a[1] + a[2]
+        lo = a[1] if axis in even_low else 3.0 * a[0] - 3.0 * a[1] + a[2]
         hi = 3.0 * a[-1] - 3.0 * a[-2] + a[-3]
         a = np.moveaxis(np.concatenate([lo[None], a, hi[None]]), 0, axis)
     return a
