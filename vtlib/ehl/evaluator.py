@@ -22,14 +22,16 @@ dg/d ln M = -n - d ln H_Moes/d ln M from the stored n and the nodal curvatures f
 three-point differences of those slopes (C2 along M; over the 2000 r/min cycle this halves the
 cubic Hermite's K_oil error where n dips fastest), by cubic Hermite along ln U with
 three-point (non-uniform central) slopes, Catmull-Rom where the spacing is uniform, and
-Catmull-Rom along ln(1 + SRR) (C1; the U and SRR faces are padded by one quadratically
-extrapolated layer, so edge cells use second-order one-sided slopes); the other fields
-trilinearly. Above the refined M segment (M 5.6-100, the elastic regime, four wide cells) the
-nodal g are first fitted to the integrals of the nodal slopes (``_fit_to_slopes``, weighted
-least squares with the cells' measured scatter, FIT_SIGMA_G in g and FIT_SIGMA_N in n; the
-last refined node held): there the cells' g scatter by about 1e-3 and their n by about
-5e-4, and without the fit the quintic's derivative turned that scatter into 4 % of K_oil
-mid-cell (M 40, p_H 1.5 GPa). The load derivative is the derivative of the same h_c interpolant,
+Catmull-Rom along ln(1 + SRR) (C1; the U faces and the high SRR face are padded by one
+quadratically extrapolated layer, so edge cells use second-order one-sided slopes; at SRR = 0
+the layer mirrors the first SRR node above, so the slope along SRR is zero there, as the
+film's is: it depends on u_s through |u_s|, smoothly); the other fields trilinearly. Above
+the refined M segment (M 5.6-100, the elastic regime, four wide cells) the nodal g are first
+fitted to the integrals of the nodal slopes (``_fit_to_slopes``, weighted least squares with
+the cells' measured scatter, FIT_SIGMA_G in g and FIT_SIGMA_N in n; the last refined node
+held): there the cells' g scatter by about 1e-3 and their n by about 5e-4, and without the fit
+the quintic's derivative turned that scatter into 4 % of K_oil mid-cell (M 40, p_H 1.5 GPa).
+The load derivative is the derivative of the same h_c interpolant,
 d ln h_c/d ln w = d ln H_Moes/d ln M + dg/d ln M (M is proportional to w at fixed R, u_e, u_s;
 U and SRR do not depend on w), so dh_c_dw is consistent with h_c (the dynamics uses it as the
 Jacobian of delta = delta_d(F) - h_c(F)). In the piezoviscous-rigid regime h_c rises slightly
@@ -81,19 +83,22 @@ converged load exponent there (fixed-node fits of 1025- and 2049-node films, ext
 part of the 11 % the audit shows at that point is the direct solve's, and a fit of g to the
 slopes over the whole M axis (as above M 5.6) made the cycle's worst 8.5 %. Between the U
 nodes (200 points) the median is 0.05 % and the worst 4.8 % (M 1.5, in the transition).
-Between the SRR nodes (364 of the 420 points with |n| >= 0.1) the median is 0.06 % and the
-worst 6.5 %, 6 % of the points above 1 %; the benchmark's random seed 11 has one such point
-(5 %, M 2.5, U 2.7e-11, SRR 0.15). The worst are in the first SRR cells at high U and M 2-5,
-where n, at 0.11-0.14 (so that 0.007 of n is 6 % of K_oil), varies along SRR faster than one
-cell follows: at M 2.7, U 2.3e-11 it is flat from SRR 0 to 0.2 and rises by 0.013 to SRR
+Between the SRR nodes (364 of the 420 points with |n| >= 0.1) the median is 0.05 % and the
+worst 5.8 %, 7 % of the points above 1 % (with the slope at SRR = 0 that a quadratically
+extrapolated padding layer left there, before the mirrored one: 0.06 %, 6.5 %, 6 %; the
+benchmark's random seed 11 then had one such point, 5.3 % at M 2.5, U 2.7e-11, SRR 0.15, and
+has 0.92 % now). The worst are in the first SRR cells at high U and M 2-5, where n, at
+0.11-0.14 (so that 0.007 of n is 6 % of K_oil), varies along SRR faster than one cell
+follows: at M 2.7, U 2.3e-11 it is flat from SRR 0 to 0.2 and rises by 0.013 to SRR
 0.94; at U 6e-11 it has a bump (0.107 at SRR 0, 0.121 at 0.5, 0.113 at 0.94). A finer SRR
 axis would need the evaluator's SRR interpolation on non-uniform nodes and more lines (an
 axis of 17 nodes everywhere, tried: build time doubled, the mid-cell worst 3.5 % and random-
 point worst 1.0-2.0 %, but the cycle's worst 1.75 %). Over the 2000 r/min cycle (197 angles
 with |n| >= 0.1 on half-degree steps; the direct cycle gives the cold solves, see
-``cycle``): median 0.32 %, worst 1.34 % (the cubic Hermite along ln M used before: 0.47 and
-1.97 %); ``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto a
-node the worst angles are within 0.3-0.6 %. What is left is not the resolution of the M axis
+``cycle``): median 0.35 %, worst 1.42 % (0.32 and 1.34 % with the extrapolated layer at
+SRR = 0; the cubic Hermite along ln M used before: 0.47 and 1.97 %);
+``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto a node the
+worst angles are within 0.02-0.37 %. What is left is not the resolution of the M axis
 alone: the cells' own n and h_c vary from one node to the next by the direct solve's
 discretisation noise (h_c by about 1e-4, which the Hermite turns into about 0.001 in n mid-
 cell; a fit to the slopes as above does not help in the transition, where n runs from 0.6 to
@@ -105,18 +110,22 @@ transition, M 1.05-1.08 at U 9.5e-12), although at the nodes they agree with col
 where the reused grids leave up to 0.005 in n (0.025 at U 2.3e-11, SRR 200), nor was an M
 axis twice as fine over the transition (tried with the cubic Hermite: worst 1.7 %). Against
 grid-converged load exponents (extrapolated fixed-node fits of 1025- and 2049-node films,
-``benchmarks/ehl_load_exponent.py``) at the eight half-degree angles where evaluator and
-direct solve differ most, the evaluator's K_oil is within 1.25-1.6 % and the direct solve's
-within 0.07-0.3 %; at the flank angles where n is -0.12 (128-130 deg) the evaluator is
-within 0.15 % and the direct solve 1.0-1.2 % off. Before the U axis was refined the
+``benchmarks/ehl_load_exponent.py 8``) at the eight half-degree angles where evaluator and
+direct solve differ most: at six, the flank angles where n is -0.12 (128-129 and 231-232
+deg), the evaluator's K_oil is within 0.27 % of the reference and the direct solve's 1.1 %
+off; at the other two (M 5.3) the evaluator is 1.27 % off and the direct solve within
+0.07 %. Before the U axis was refined the
 evaluator was up to 5 % off on the flanks (one coarse U cell spans a factor 2.6 in U, and n
 has a sharp dip along ln U at fixed M). At the film states of the default case's simulated
 cycles (``benchmarks/ehl_evaluator_speeds.py``: 300, 1300, 2300, 3200 and 4000 r/min, 0.5 deg
 steps, the EHL regime, direct solves at the same inputs) the median per angle is 0.1-0.8 % and
-the worst 4-8 % (M 0.9-2.6: the transition, and the first SRR cell at U above 1e-11), 5-41 %
-of the angles with |n| >= 0.1 above 1 %; the regime median of K_oil, which can fall where n
-is small, is within 0.1-1.7 % at four of the speeds and 12 % low at 1300 r/min (n 0.06 at the
-median angle), the harmonic mean within 0.35 % at all five; h_c within 0.3 %.
+the worst 3.5-7.3 % (M 0.9-2.7: the transition, and at 4000 r/min the first SRR cell at U
+1.9e-11, which was 6.8 % off before the zero slope at SRR = 0), 5-41 % of the angles with
+|n| >= 0.1 above 1 %; the regime median of K_oil, which can fall where n is small, is within
+0.25 % at four of the speeds and 12 % low at 1300 r/min (n 0.06 at the median angle), the
+harmonic mean within 0.41 % at four (at 4000 r/min the regime's compliances, negative over
+part of it, nearly cancel, and the harmonic mean is -4.6e12 against -1.7e12 N/m); h_c within
+0.15 %.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
@@ -206,10 +215,11 @@ INTERPOLATION = (
     "log_hc_ratio: quintic Hermite along ln M (nodal slopes from n_c, the Newton system's "
     "load exponent; nodal curvatures from their three-point differences) x cubic Hermite "
     "along ln U (three-point slopes; Catmull-Rom where uniform) x Catmull-Rom along ln(1 + "
-    "SRR); above the refined M segment the nodal log_hc_ratio first fitted by weighted least "
-    "squares to the integrals of the nodal slopes (sigma 1e-3 in g, 5e-4 in n; the last "
-    "refined node held); dh_c/dw from the derivative of the same interpolant; trilinear for "
-    "log_hmin_ratio, log_pmax_ratio, traction_coefficient"
+    "SRR) (zero slope at SRR = 0: the padding layer mirrors the first SRR node); above the "
+    "refined M segment the nodal log_hc_ratio first fitted by weighted least squares to the "
+    "integrals of the nodal slopes (sigma 1e-3 in g, 5e-4 in n; the last refined node held); "
+    "dh_c/dw from the derivative of the same interpolant; trilinear for log_hmin_ratio, "
+    "log_pmax_ratio, traction_coefficient"
 )
 FIELDS = ("log_hc_ratio", "n_c", "log_hmin_ratio", "log_pmax_ratio", "traction_coefficient")
 
@@ -1035,7 +1045,7 @@ def error_statement(err):
         "points rarely land where n varies fastest: benchmarks/ehl_evaluator_midcells.py "
         "measures the evaluator between the nodes of each axis (for the default oil's table "
         "K_oil is up to 13 % off between the M nodes in the piezoviscous-rigid transition at "
-        "U of 9e-12 and above, and up to 6.5 % between the SRR nodes; h_c is within 0.73 %)."
+        "U of 9e-12 and above, and up to 5.8 % between the SRR nodes; h_c is within 0.73 %)."
     )
 
 
