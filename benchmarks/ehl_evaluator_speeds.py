@@ -1,7 +1,7 @@
 """The fast evaluator's film stiffness where the speed studies use it: the simulated cycles.
 
 Run from the repository root: ``python benchmarks/ehl_evaluator_speeds.py [speeds]`` (default
-300 1300 2300 3200 4000 r/min; about a minute per speed on two cores). At each speed it runs
+300 1300 2300 3200 4000 r/min; 6-12 s per speed on two idle cores). At each speed it runs
 ``vtlib.simulate`` on the default case with the oil film (cam step 0.5 deg, as notebook 07),
 takes the angles of the EHL regime (``vtlib.studies.ehl_regime``), and solves the film there
 directly (``solve_line_contact``, its defaults, cold) at the film's simulated state: the load
