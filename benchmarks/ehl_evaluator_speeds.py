@@ -14,8 +14,9 @@ the evaluator's own error, not a change of the dynamics. It prints, per speed:
   d ln w; K_oil's relative error is that of n divided by n, unbounded where n crosses zero):
   median, worst, the share above 1 %, and where the worst is in the table's (M, U, SRR);
 - h_c per angle: worst;
-- the two K_oil statistics notebook 07 draws its conclusions from, over the whole EHL regime:
-  the median and the harmonic mean, from the evaluator and from the direct solves, with the
+- the two K_oil statistics notebook 07 draws its conclusions from, over the whole EHL regime
+  (``vtlib.studies.summarise_frame``): the median and the harmonic mean, from the evaluator
+  and from the direct solves, with the
   load exponent n at the median angle (where n is small the median moves by much more than
   the typical angle's error).
 """
@@ -67,17 +68,12 @@ def recording(ev):
     return evaluate, calls
 
 
-def harmonic_mean(k):
-    return 1.0 / np.mean(1.0 / k)
-
-
 def main(speeds):
     ev = film_evaluator(LUB, E_PRIME)
     print(
         f"Evaluator against direct solves at the simulated states of the EHL regime (cam step "
         f"{CAM_STEP_DEG} deg); K_oil per angle over |n| >= 0.1"
     )
-    rows = []
     for rpm in speeds:
         t0 = time.perf_counter()
         recorder, calls = recording(ev)
@@ -94,12 +90,8 @@ def main(speeds):
             solved = sum(pool.map(direct, [states[:half], states[half:]]), [])
         hc_d = np.array([s[0] for s in solved])
         k_d = -WIDTH / np.array([s[1] for s in solved])
-        fe = [ev.evaluate(*s) for s in states]
-        hc_e = np.array([s.h_c for s in fe])
-        k_e = -WIDTH / np.array([s.dh_c_dw for s in fe])
-        # the simulation's own K_oil is the evaluator's at the same state
-        k_sim = f["K_oil [N/m]"].to_numpy()
-        same = float(np.max(np.abs(k_sim / k_e - 1.0)))
+        hc_e = f["h_c [m]"].to_numpy()
+        k_e = f["K_oil [N/m]"].to_numpy()
         n = w * WIDTH / (k_d * hc_d)
         big = np.abs(n) >= 0.1
         err = np.abs(k_e / k_d - 1.0)[big] * 100.0
@@ -107,12 +99,16 @@ def main(speeds):
         j = np.nonzero(big)[0][i]
         U = LUB.eta0 * ue[j] / (E_PRIME * R[j])
         M = w[j] / (E_PRIME * R[j]) / math.sqrt(2.0 * U)
-        med_e, med_d = float(np.median(k_e)), float(np.median(k_d))
+        # notebook 07's statistics (vtlib.studies.summarise_frame) of the simulated frame and
+        # of the same frame with the direct solves' K_oil
+        direct_frame = frame.copy()
+        direct_frame.loc[regime, "K_oil [N/m]"] = k_d
+        stats = [studies.summarise_frame(x) for x in (frame, direct_frame)]
+        med_e, med_d = (x["K_oil median (EHL regime) [N/m]"] for x in stats)
+        hm_e, hm_d = (x["K_oil harmonic mean (EHL regime) [N/m]"] for x in stats)
         # the load exponent at the angle whose direct K_oil is nearest the median: a median
         # that falls where n is small moves by much more than the typical angle's error
         n_med = n[int(np.argmin(np.abs(k_d - med_d)))]
-        hm_e, hm_d = harmonic_mean(k_e), harmonic_mean(k_d)
-        rows.append(rpm)
         print(
             f"  {rpm:5.0f} r/min: {regime.sum()} angles in the EHL regime, {big.sum()} with "
             f"|n| >= 0.1: K_oil median {np.median(err):.2f} %, worst {err.max():.2f} % "
@@ -125,9 +121,8 @@ def main(speeds):
             f"{med_d:.4g} N/m ({(med_e / med_d - 1) * 100:+.2f} %; n {n_med:.3f} there); "
             "harmonic mean "
             f"{hm_e:.4g} against {hm_d:.4g} N/m ({(hm_e / hm_d - 1) * 100:+.2f} %); "
-            f"simulation's K_oil vs evaluator {same:.1e}; {time.perf_counter() - t0:.0f} s"
+            f"{time.perf_counter() - t0:.0f} s"
         )
-    return rows
 
 
 if __name__ == "__main__":

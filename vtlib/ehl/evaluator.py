@@ -556,6 +556,12 @@ def _catmull_rom(t):
     )
 
 
+def _quadratic_next(f0, f1, f2):
+    """The value one step beyond f0 of the quadratic through f0, f1, f2 (equal steps, going
+    away from f2): 3 f0 - 3 f1 + f2."""
+    return 3.0 * f0 - 3.0 * f1 + f2
+
+
 def _pad(a, axes, even_low=()):
     """The array with one quadratically extrapolated layer on both faces of each of ``axes``
     (f_-1 = 3 f_0 - 3 f_1 + f_2): Catmull-Rom slopes at the edges become second-order
@@ -564,8 +570,8 @@ def _pad(a, axes, even_low=()):
     zero."""
     for axis in axes:
         a = np.moveaxis(a, axis, 0)
-        lo = a[1] if axis in even_low else 3.0 * a[0] - 3.0 * a[1] + a[2]
-        hi = 3.0 * a[-1] - 3.0 * a[-2] + a[-3]
+        lo = a[1] if axis in even_low else _quadratic_next(a[0], a[1], a[2])
+        hi = _quadratic_next(a[-1], a[-2], a[-3])
         a = np.moveaxis(np.concatenate([lo[None], a, hi[None]]), 0, axis)
     return a
 
@@ -828,7 +834,7 @@ def _fill_along_srr(table):
     for k in range(3, table.shape[3]):
         prev = table[..., k - 3 : k]
         hole = np.isnan(table[..., k]) & np.all(np.isfinite(prev), axis=-1)
-        est = 3.0 * prev[..., 2] - 3.0 * prev[..., 1] + prev[..., 0]
+        est = _quadratic_next(prev[..., 2], prev[..., 1], prev[..., 0])
         table[..., k][hole] = est[hole]
 
 
