@@ -364,3 +364,37 @@ def test_single_precision_newton_matrix_gives_the_double_precision_solution(monk
     assert single.h_min == pytest.approx(double.h_min, rel=1e-9)
     assert single.dh_c_dw == pytest.approx(double.dh_c_dw, rel=1e-6)
     assert single.load_residual <= 1e-6
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_newton_matrix_block_is_the_jacobian(dtype):
+    # the one-pass assembly of the Newton matrix's free block (the fast path) against the
+    # whole-array expression of the same rows (J_rows), and against a finite difference of the
+    # residual; at a converged 513-node transition film, in both precisions of the LU
+    lub = ehl.load_lubricant()
+    w, r, u, us = _dimensionless_point(1.2, 3e-12, 2.0, lub)
+    res = ehl.solve_line_contact(w, r, E_PRIME, u, us, lub, n_nodes=513, extrapolate=False)
+    st = res._state
+    lam, sig, S = solver._dimensionless(w, r, E_PRIME, u, us, lub, None)[2:]
+    prob = solver._Problem(lam=lam, sig=sig, S=S, p_h=res.hertz_pressure, lub=lub, t=1.0)
+    sysm = solver._System(st["X"], st["Kpi"], prob)
+    P, H0 = st["P"], st["H0"]
+    ev = sysm.evaluate(P, H0, jacobian=True)
+    free = np.nonzero(P[1:-1] > 0.0)[0]
+    a, b = int(free[0]), int(free[-1])
+    assert b - a + 1 == free.size > 100  # one pressure zone
+    ref = ev["J_rows"](free)[:, free]
+    for lo, hi in ((a, b), (0, b)):  # from the first interior node too (no G[i-1] term)
+        out = np.empty((hi - lo + 1, hi - lo + 1), dtype)
+        ev["J_block"](lo, hi, out)
+        want = ev["J_rows"](np.arange(lo, hi + 1))[:, lo : hi + 1]
+        tol = 1e-12 if dtype == np.float64 else 1e-6  # relative to the largest entry
+        assert np.max(np.abs(out - want)) <= tol * np.max(np.abs(want))
+    # one column against a central difference of the residual
+    out = np.empty((free.size, free.size))
+    ev["J_block"](a, b, out)
+    k = free.size // 2
+    e = np.zeros_like(P)
+    e[1 + free[k]] = 1e-7
+    dA = (sysm.evaluate(P + e, H0)["A"] - sysm.evaluate(P - e, H0)["A"]) / 2e-7
+    assert out[:, k] == pytest.approx(dA[free], rel=1e-5, abs=1e-6 * np.max(np.abs(ref)))

@@ -18,7 +18,8 @@ matrix. Cavitation by complementarity, min(P_i, -A_i/|dA_i/dP_i|) = 0, which giv
 Reynolds (Swift-Stieber) outlet condition p = dp/dx = 0 at the free boundary.
 
 Solution: semismooth (active-set) Newton on (P, H0) with the exact dense Jacobian, only the
-pressurised nodes in the linear system (factorised in single precision from
+pressurised nodes in the linear system (assembled in one pass by a compiled kernel,
+``_assemble_block``, and factorised in single precision from
 SINGLE_PRECISION_NODES of them: the steps are then accurate to about 1e-6, which the iteration
 corrects; double precision if such a step gives no descent), backtracking line search that
 keeps H > 0, the Jacobian kept while it contracts (chord steps). Warm start from a previous
@@ -46,6 +47,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
+import numba
 import numpy as np
 import scipy.linalg as sla
 
@@ -192,16 +194,19 @@ def approach(result: EHLResult) -> float:
     return -(b**2 / result.radius) * (st["H0"] + 0.5 * math.log(b / result.reference_depth))
 
 
-def kernel_matrix(n, dx):
-    """Line-contact influence matrix K_ij = int_cell_j ln|X_i - S| dS (uniform grid)."""
+def film_kernel(n, dx):
+    """The film's dependence on the interior pressures, dH_i/dP_j = -K_i,j+1 / pi (n x n-2;
+    the boundary pressures are fixed at 0), from the line-contact influence matrix
+    K_ij = int_cell_j ln|X_i - S| dS of piecewise constant pressure on a uniform grid (a
+    Toeplitz matrix, built in one pass)."""
 
     def g(t):
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(t == 0.0, 0.0, t * np.log(np.abs(t)) - t)
 
     m = np.arange(n) * dx
-    col = g(m + dx / 2) - g(m - dx / 2)
-    return sla.toeplitz(col)
+    col = (g(m + dx / 2) - g(m - dx / 2)) * (-1.0 / math.pi)  # K_i0 and its neighbours
+    return sla.toeplitz(col[np.abs(np.arange(n) - 1)], col[1 : n - 1])
 
 
 def _moes_hc_hertzian(M, L):
@@ -253,28 +258,50 @@ def _props(P, prob):
     return rho, drho, prob.t * leta, prob.t * dleta
 
 
+@numba.njit(cache=True, nogil=True)
+def _assemble_block(G, bm1, b0, bp1, bm2, dl, lo, up, lo2, a, b, out):
+    """Rows and columns a..b (interior indices, inclusive) of the Newton matrix d A / d P
+    into ``out``: with i = a + r, j = a + q (r, q = 0..b-a), the dependence through the film,
+    bm1[i] G[i, j] + b0[i] G[i+1, j] + bp1[i] G[i+2, j] + bm2[i] G[i-1, j] (the last for
+    i >= 1; G = dH/dP at interior columns), plus the local band (dl on the diagonal, lo, up
+    and lo2 at j = i-1, i+1, i-2), summed in double precision and stored in ``out``'s
+    precision. One pass over the block (whole-array products and sums went over it eight
+    times: a fifth of a solve's time)."""
+    nb = b - a + 1
+    for r in range(nb):
+        i = a + r
+        x0 = bm1[i]
+        x1 = b0[i]
+        x2 = bp1[i]
+        x3 = bm2[i] if i >= 1 else 0.0
+        g0 = G[i]
+        g1 = G[i + 1]
+        g2 = G[i + 2]
+        g3 = G[i - 1] if i >= 1 else G[i]
+        for q in range(nb):
+            j = a + q
+            out[r, q] = x0 * g0[j] + x1 * g1[j] + x2 * g2[j] + x3 * g3[j]
+        # the band, added to the double-precision sums
+        for q, band in ((r, dl[i]), (r - 1, lo[i]), (r + 1, up[i]), (r - 2, lo2[i])):
+            if 0 <= q < nb:
+                j = a + q
+                out[r, q] = x0 * g0[j] + x1 * g1[j] + x2 * g2[j] + x3 * g3[j] + band
+
+
 class _System:
     """Residual and Jacobian of the discrete EHL problem on one grid."""
 
-    def __init__(self, X, K, prob, Kpi=None):
+    def __init__(self, X, Kpi, prob):
         self.X = X
         self.n = X.size
         self.dx = X[1] - X[0]
-        self.K = K
-        # d H / d P at interior columns (boundary pressures are fixed at 0)
-        self.Kpi = -K[:, 1:-1] / math.pi if Kpi is None else Kpi
+        # d H / d P at interior columns (boundary pressures are fixed at 0): film_kernel
+        self.Kpi = Kpi
         self.prob = prob
         self.x2 = 0.5 * X**2
-        self._kpi32 = None  # kernel_single()
 
     def film(self, P, H0):
         return H0 + self.x2 + self.Kpi @ P[1:-1]
-
-    def kernel_single(self):
-        """Kpi in single precision (for single-precision Newton matrices), made once."""
-        if self._kpi32 is None:
-            self._kpi32 = self.Kpi.astype(np.float32)
-        return self._kpi32
 
     def evaluate(self, P, H0, jacobian=False, H=None):
         """Reynolds residual A at interior nodes (and its pieces for the Jacobian); ``H``: the
@@ -365,27 +392,10 @@ class _System:
 
         def block(a, b, out):
             """Rows and columns a..b (interior indices, inclusive) of d A / d P into ``out``
-            (a square view), from views of G: the Newton matrix of a contiguous free set.
-            The same sums in the same order as :func:`rows`; in single precision if ``out``
-            is (for a single-precision LU: half the memory traffic)."""
-            c = slice(a, b + 1)
-            J = out
-            Gb = G
-            cf = (bm1, b0, bp1, bm2)
-            if out.dtype == np.float32:
-                Gb = self.kernel_single()
-                cf = tuple(v.astype(np.float32) for v in cf)
-            np.multiply(cf[0][c, None], Gb[a : b + 1, c], out=J)
-            J += cf[1][c, None] * Gb[a + 1 : b + 2, c]
-            J += cf[2][c, None] * Gb[a + 2 : b + 3, c]
-            r0 = max(a, 1)
-            J[r0 - a :] += cf[3][r0 : b + 1, None] * Gb[r0 - 1 : b, c]
-            k = np.arange(b - a + 1)
-            J[k, k] += dl[c]
-            J[k[1:], k[1:] - 1] += lo[a + 1 : b + 1]
-            J[k[:-1], k[:-1] + 1] += up[a:b]
-            J[k[2:], k[2:] - 2] += lo2[a + 2 : b + 1]
-            return J
+            (a square view; single precision for a single-precision LU, half the memory
+            traffic): the Newton matrix of a contiguous free set (:func:`_assemble_block`)."""
+            _assemble_block(G, bm1, b0, bp1, bm2, dl, lo, up, lo2, a, b, out)
+            return out
 
         def matvec(v):
             """d A / d P times v (v over the interior nodes) without forming the matrix."""
@@ -474,11 +484,10 @@ def _pressure_on(X_new, X_old, P_old, stretch=1.0):
 
 
 def _physical_grid(X, load_ratio):
-    """(X, K, Kpi) of the nodes X [Hertz half-widths at load w] at the load w load_ratio: the
+    """(X, Kpi) of the nodes X [Hertz half-widths at load w] at the load w load_ratio: the
     same physical positions, X / sqrt(load_ratio) since b ~ sqrt(w)."""
     Xs = X / math.sqrt(load_ratio)
-    Ks = kernel_matrix(X.size, Xs[1] - Xs[0])
-    return Xs, Ks, -Ks[:, 1:-1] / math.pi
+    return Xs, film_kernel(X.size, Xs[1] - Xs[0])
 
 
 def _zone_width(h_est):
@@ -719,10 +728,10 @@ def _derivative_wrt_load(sysm, P, H0, w, args, fac, physical=False):
         if physical:
             # the film on the scaled nodes: Kpi(c dX) P = c (Kpi P - ln c dX sum P / pi)
             c = math.sqrt(w / ww)
-            sp = _System(sysm.X * c, None, prob, sysm.Kpi)
+            sp = _System(sysm.X * c, sysm.Kpi, prob)
             H = H0 + sp.x2 + c * (KP - math.log(c) * log_term)
         else:
-            sp = _System(sysm.X, sysm.K, prob, sysm.Kpi)
+            sp = _System(sysm.X, sysm.Kpi, prob)
             H = H0 + sp.x2 + KP
         out.append(sp.evaluate(P, H0, H=H)["A"])
     dA_dw = (out[0] - out[1]) / (2 * dw)
@@ -738,11 +747,11 @@ def _derivative_wrt_load(sysm, P, H0, w, args, fac, physical=False):
 
 def _film_derivative(sysm, P, dP, dH0, w, physical):
     """dH/dw at the nodes for d(P, H0)/dw from :func:`_derivative_wrt_load` (same path)."""
-    K = sysm.K
-    dH = dH0 - (K @ dP) / math.pi
+    Kpi = sysm.Kpi
+    dH = dH0 + Kpi @ dP[1:-1]
     if physical:
         # H = H0 + (c X)^2/2 - K(c dX) P / pi, dc/dw = -1/(2 w) at c = 1, dX sum P = pi/2
-        dH += ((K @ P) / math.pi + 0.5 - sysm.X**2) / (2.0 * w)
+        dH += (0.5 - sysm.X**2 - Kpi @ P[1:-1]) / (2.0 * w)
     return dH
 
 
@@ -1006,8 +1015,7 @@ def _solve_extrapolated(extrapolate, exponents=True, **kw):
         delta = prev_st.get("coarse_delta")
     else:
         Xc = X[::2] if X.size % 2 else np.linspace(X[0], X[-1], (X.size + 1) // 2)
-        Kc = kernel_matrix(Xc.size, Xc[1] - Xc[0])
-        grid = (Xc, Kc, -Kc[:, 1:-1] / math.pi)
+        grid = (Xc, film_kernel(Xc.size, Xc[1] - Xc[0]))
     st["coarse"] = grid
     fP = st["P"][::2] if X.size % 2 else np.interp(grid[0], X, st["P"])
     Pc = fP
@@ -1260,7 +1268,7 @@ def _solve(
     _warm=None,
     _derivatives=True,
 ):
-    """One solve on one grid (``_grid``: a given grid (X, K, Kpi) with a warm start
+    """One solve on one grid (``_grid``: a given grid (X, Kpi) with a warm start
     ``_warm`` = (P, H0), no spacing check: the coarse grid of the extrapolation)."""
     w = V.positive("load_per_length", load_per_length, "N/m")
     R = V.positive("radius", radius, "m")
@@ -1298,7 +1306,7 @@ def _solve(
     X = None
     warm_starts = []  # (P, H0) to try in turn before a cold start
     if _grid is not None:
-        X, K, Kpi = _grid
+        X, Kpi = _grid
         warm_starts.append(_warm)
     elif (
         previous is not None
@@ -1314,7 +1322,7 @@ def _solve(
         else:
             suits = st["X"][0] == x_in and st["X"][-1] == x_out
         if suits and st["X"][1] - st["X"][0] <= required_spacing(h_est):
-            X, K, Kpi = st["X"], st["K"], st["Kpi"]
+            X, Kpi = st["X"], st["Kpi"]
             P0 = st["P"]
             if st.get("kinematics") == (R, ep, ue, us, squeeze, lub) and "dP_dw" in st:
                 # only the load changed: the tangent of the previous solution predicts this one
@@ -1329,8 +1337,7 @@ def _solve(
     if X is None:
         x_in, x_out = _domain(h_est, squeeze_only)
         X = np.linspace(x_in, x_out, n_nodes)
-        K = kernel_matrix(n_nodes, X[1] - X[0])
-        Kpi = -K[:, 1:-1] / math.pi
+        Kpi = film_kernel(n_nodes, X[1] - X[0])
         if (
             previous is not None
             and previous._state is not None
@@ -1360,14 +1367,14 @@ def _solve(
 
     def attempt(P_start, H0_start, t, plain=False):
         prob = _Problem(lam=lam, sig=sig, S=S, p_h=p_h, lub=lub, t=t)
-        sysm = _System(X, K, prob, Kpi)
+        sysm = _System(X, Kpi, prob)
         return sysm, _newton(
             sysm, P_start, H0_start, tol, max_iter, plain=plain, final_factor=_derivatives
         )
 
     def h0_for(P):
         # H0 such that the smallest film over the pressurised zone equals the estimate
-        Hs = X**2 / 2 - (K @ P) / math.pi
+        Hs = X**2 / 2 + Kpi @ P[1:-1]
         zone = P > 0.05 * np.max(P)
         return h_est - float(np.min(Hs[zone])) if np.any(zone) else h_est
 
@@ -1381,8 +1388,7 @@ def _solve(
         # the warm start failed: start afresh on the grid made for this regime
         x_in, x_out = _domain(h_est, squeeze_only)
         X = np.linspace(x_in, x_out, n_nodes)
-        K = kernel_matrix(n_nodes, X[1] - X[0])
-        Kpi = -K[:, 1:-1] / math.pi
+        Kpi = film_kernel(n_nodes, X[1] - X[0])
         dx = X[1] - X[0]
     if sol is None:
         Pg = _initial_guess(X, h_est)
@@ -1478,7 +1484,6 @@ def _solve(
     lam_ratio = math.nan if roughness is None else Hmin * scale_h / roughness
     state = {
         "X": X,
-        "K": K,
         "Kpi": Kpi,
         "P": P,
         "H0": H0,
