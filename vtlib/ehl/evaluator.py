@@ -129,14 +129,12 @@ part of it, nearly cancel, and the harmonic mean is -4.6e12 against -1.7e12 N/m)
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: about 130 CPU seconds of solves on this machine when it is idle
-(107 of the 117 lines of 29 cells, the others beyond U_SLIDE_MAX; the cheapest cells at
-about 10 ms with the warm start along M, the transition's cells on 1025 nodes at about
-0.05 s, the shear-thinned films at high U and SRR on 1025 nodes at up to 0.2 s; the
-solver's pair secants in thin elastic films add about 13 %, measured back to back), so
-65-70 s on two idle cores: still a little over the minute aimed at. Measured back to back,
-all 117 lines took 92 s (169 CPU s) and the 107 took 67 s (130 CPU s); when the machine is
-busy a build has taken two to three times as long. The header records the build's own.
+it runs on two processes: 97-108 CPU seconds of solves in six builds on this machine when
+it was idle (107 of the 117 lines of 29 cells, the others beyond U_SLIDE_MAX), 48-55 s wall
+on two cores, under the minute aimed at (``benchmarks/ehl_build.py``). Before the solver
+assembled its Newton matrix with a compiled kernel (``solver._assemble_block``) a build took
+62-64 s (121-123 CPU s), measured back to back with the present one. When the machine is busy
+a build has taken two to three times as long. The header records the build's own.
 
 Outside the table:
 
