@@ -205,7 +205,7 @@ def film_kernel(n, dx):
             return np.where(t == 0.0, 0.0, t * np.log(np.abs(t)) - t)
 
     m = np.arange(n) * dx
-    col = (g(m + dx / 2) - g(m - dx / 2)) * (-1.0 / math.pi)  # K_i0 and its neighbours
+    col = (g(m + dx / 2) - g(m - dx / 2)) * (-1.0 / math.pi)  # -K_i0 / pi, K symmetric
     return sla.toeplitz(col[np.abs(np.arange(n) - 1)], col[1 : n - 1])
 
 
@@ -265,8 +265,8 @@ def _assemble_block(G, bm1, b0, bp1, bm2, dl, lo, up, lo2, a, b, out):
     bm1[i] G[i, j] + b0[i] G[i+1, j] + bp1[i] G[i+2, j] + bm2[i] G[i-1, j] (the last for
     i >= 1; G = dH/dP at interior columns), plus the local band (dl on the diagonal, lo, up
     and lo2 at j = i-1, i+1, i-2), summed in double precision and stored in ``out``'s
-    precision. One pass over the block (whole-array products and sums went over it eight
-    times: a fifth of a solve's time)."""
+    precision. One pass over the block, where whole-array products and sums would make eight
+    (the assembly is a fifth of a solve's time with those)."""
     nb = b - a + 1
     for r in range(nb):
         i = a + r
