@@ -398,3 +398,23 @@ def test_newton_matrix_block_is_the_jacobian(dtype):
     e[1 + free[k]] = 1e-7
     dA = (sysm.evaluate(P + e, H0)["A"] - sysm.evaluate(P - e, H0)["A"]) / 2e-7
     assert out[:, k] == pytest.approx(dA[free], rel=1e-5, abs=1e-6 * np.max(np.abs(ref)))
+
+
+def test_film_kernel_is_the_integral_of_the_log_kernel():
+    # dH_i/dP_j = -(1/pi) int over cell j+1 of ln|X_i - S| dS (the interior columns of the
+    # influence matrix of piecewise constant pressure), against adaptive quadrature, with the
+    # cell containing X_i (log singularity) among the checked entries
+    from scipy.integrate import quad
+
+    n, dx = 9, 0.3
+    X = np.arange(n) * dx - 1.0
+    G = solver.film_kernel(n, dx)
+    assert G.shape == (n, n - 2)
+    for i in range(n):
+        for j in range(n - 2):
+            c = X[j + 1]
+            pts = [X[i]] if abs(X[i] - c) <= dx / 2 else None
+            val = quad(lambda s, x=X[i]: math.log(abs(x - s)), c - dx / 2, c + dx / 2, points=pts)[
+                0
+            ]
+            assert G[i, j] == pytest.approx(-val / math.pi, rel=1e-9, abs=1e-12)
