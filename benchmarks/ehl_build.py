@@ -6,10 +6,11 @@ Run from the repository root: ``python benchmarks/ehl_build.py`` (about three mi
    written): wall and CPU seconds, and the largest change of each field against the committed
    table (the build reproduces it to round-off);
 2. a same-process ratio on eight lines of the table, one after another in this process: the
-   solver as it is, against the same solver with the Newton matrix's free block assembled by
-   whole-array products and sums (the assembly before the one-pass kernel
-   ``vtlib.ehl.solver._assemble_block``; four products and sums over the block, then the
-   band).
+   solver as it is (the Newton matrix's free block written in one pass by the compiled
+   ``vtlib.ehl.solver._assemble_block``), against the same solver with that block assembled
+   by whole-array numpy operations (four row-scaled products and sums over the block, then
+   the band; in single precision from a single-precision copy of the kernel, made once per
+   kernel).
 
 The build's time depends on the machine's load: run it on an idle machine.
 """
@@ -33,10 +34,20 @@ E_PRIME = 206e9 / (1 - 0.3**2)
 LINES = [(0, 0), (3, 1), (6, 4), (8, 6), (11, 2), (12, 5), (4, 8), (9, 3)]
 
 
+_SINGLE = {}  # id of a kernel -> (the kernel, its single-precision copy)
+
+
 def _whole_array_block(G, bm1, b0, bp1, bm2, dl, lo, up, lo2, a, b, out):
     """The free block by whole-array operations in ``out``'s precision (the baseline)."""
     c = slice(a, b + 1)
-    Gb = G.astype(out.dtype) if out.dtype != G.dtype else G
+    Gb = G
+    if out.dtype != G.dtype:
+        kept = _SINGLE.get(id(G))
+        if kept is None or kept[0] is not G:
+            if len(_SINGLE) >= 8:  # a few kernels at a time: a fine grid, its partner, ...
+                del _SINGLE[next(iter(_SINGLE))]
+            kept = _SINGLE[id(G)] = (G, G.astype(out.dtype))
+        Gb = kept[1]
     cf = [v.astype(out.dtype) for v in (bm1, b0, bp1, bm2)]
     np.multiply(cf[0][c, None], Gb[a : b + 1, c], out=out)
     out += cf[1][c, None] * Gb[a + 1 : b + 2, c]
