@@ -129,9 +129,9 @@ part of it, nearly cancel, and the harmonic mean is -4.6e12 against -1.7e12 N/m)
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: 97-108 CPU seconds of solves in six builds on this machine when
-it was idle (107 of the 117 lines of 29 cells, the others beyond U_SLIDE_MAX), 48-55 s wall
-on two cores, under the minute aimed at (``benchmarks/ehl_build.py``). Before the solver
+it runs on two processes: 94-108 CPU seconds of solves in seven builds on this machine
+when it was idle (107 of the 117 lines of 29 cells, the others beyond U_SLIDE_MAX), 48-55 s
+wall on two cores, under the minute aimed at (``benchmarks/ehl_build.py``). Before the solver
 assembled its Newton matrix with a compiled kernel (``solver._assemble_block``) a build took
 62-64 s (121-123 CPU s), measured back to back with the present one. When the machine is busy
 a build has taken two to three times as long. The header records the build's own.
