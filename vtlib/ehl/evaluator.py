@@ -855,7 +855,8 @@ def build_table(
 
     The lines (U, SRR) with U times the SRR node two below theirs at or above ``u_slide_max``
     (the sliding number U SRR the table covers) are not solved: their cells continue the
-    solved ones along ln(1 + SRR) (:func:`_fill_along_srr`); ``None``: every line solved."""
+    solved ones along ln(1 + SRR) (:func:`_fill_along_srr`); ``None``: every line solved.
+    ``progress``: a progress bar over the lines (tqdm, on stderr) and a summary when done."""
     ep = V.positive("e_prime", e_prime, "Pa")
     lub = lubricant
     m_ax = {"M": list(m_range), "M refine": None if m_refine is None else list(m_refine)}
@@ -890,13 +891,27 @@ def build_table(
         (Ms, Us[j], Ss[k], lub, ep, n_nodes, np.ones(Ms.size, bool) if j in coarse_u else band)
         for j, k in jobs
     ]
+    import sys
+
+    from tqdm import tqdm
+
+    bar = tqdm(
+        total=len(tasks), desc="EHL film table (lines)", disable=not progress, file=sys.stderr
+    )
     if workers > 1:
         from concurrent.futures import ProcessPoolExecutor
 
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            results = list(pool.map(_build_line, tasks, chunksize=1))
+            results = []
+            for r in pool.map(_build_line, tasks, chunksize=1):
+                results.append(r)
+                bar.update()
     else:
-        results = [_build_line(a) for a in tasks]
+        results = []
+        for a in tasks:
+            results.append(_build_line(a))
+            bar.update()
+    bar.close()
     cpu = 0.0
     grids = {}
     for (j, k), (vals, f, x, c, g) in zip(jobs, results, strict=True):
@@ -1066,8 +1081,8 @@ def film_evaluator(
 
     Loads the committed table (``data/ehl_film_table.npz``) if it was made for this oil and
     E' (relative tolerance 1e-9); otherwise raises ValueError saying how to rebuild, or,
-    with ``build=True``, builds a table in memory (two processes; the build time of the
-    committed table is in its header, ``build_seconds``).
+    with ``build=True``, builds a table in memory (two processes, with a progress bar; the
+    build time of the committed table is in its header, ``build_seconds``).
     """
     from vtlib.ehl.lubricant import load_lubricant
 
@@ -1096,7 +1111,7 @@ def film_evaluator(
             "film_evaluator(lubricant, e_prime, build=True) or, for the default case, "
             "`python -m vtlib.ehl.evaluator build`"
         )
-    table, header = build_table(lub, ep)
+    table, header = build_table(lub, ep, progress=True)
     header = dict(header, lubricant=_lub_from_dict(header["lubricant"]))
     return FilmEvaluator(table, header, entrainment_floor)
 
