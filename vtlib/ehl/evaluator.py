@@ -155,6 +155,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -891,27 +892,21 @@ def build_table(
         (Ms, Us[j], Ss[k], lub, ep, n_nodes, np.ones(Ms.size, bool) if j in coarse_u else band)
         for j, k in jobs
     ]
-    import sys
-
     from tqdm import tqdm
 
-    bar = tqdm(
-        total=len(tasks), desc="EHL film table (lines)", disable=not progress, file=sys.stderr
-    )
+    def collect(lines):
+        bar = tqdm(
+            lines, "EHL film table (lines)", len(tasks), disable=not progress, file=sys.stderr
+        )
+        return list(bar)
+
     if workers > 1:
         from concurrent.futures import ProcessPoolExecutor
 
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            results = []
-            for r in pool.map(_build_line, tasks, chunksize=1):
-                results.append(r)
-                bar.update()
+            results = collect(pool.map(_build_line, tasks, chunksize=1))
     else:
-        results = []
-        for a in tasks:
-            results.append(_build_line(a))
-            bar.update()
-    bar.close()
+        results = collect(map(_build_line, tasks))
     cpu = 0.0
     grids = {}
     for (j, k), (vals, f, x, c, g) in zip(jobs, results, strict=True):
