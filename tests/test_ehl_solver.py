@@ -133,7 +133,9 @@ def test_load_exponent_through_the_piezoviscous_rigid_transition():
     # M = 1.53, U 8e-12, SRR 0.77 (a flank angle of the default cycle at 2000 r/min): h_c
     # rises with load (n about -0.21). The default there is the 1025 + 513 pair
     # (TRANSITION_H) and its n is within 0.002 of the grid-converged exponent (K_oil within
-    # 1 %); the 513 + 257 pair is more than 0.003 off
+    # 1 %); with the sub-grid outlet boundary the 513 + 257 pair is within 0.003 too (0.0015
+    # measured; with the boundary pinned to a node it was more than 0.003 off, the reason for
+    # TRANSITION_NODES)
     lub = ehl.load_lubricant()
     w, r, u, us = _dimensionless_point(1.53, 8e-12, 0.77, lub)
     args = (w, r, E_PRIME, u, us, lub)
@@ -146,12 +148,14 @@ def test_load_exponent_through_the_piezoviscous_rigid_transition():
     assert default.x.size == solver.TRANSITION_NODES
     assert ref < -0.15
     assert abs(n_of(default) - ref) < 2e-3
-    assert abs(n_of(ehl.solve_line_contact(*args, n_nodes=513)) - ref) > 3e-3
+    assert abs(n_of(ehl.solve_line_contact(*args, n_nodes=513)) - ref) < 3e-3
 
 
-def test_thick_film_load_exponent_from_the_secant():
-    # rigid-isoviscous limit: h ~ 1/w, so n = 1 at every load (the fixed-active-set Newton
-    # derivative drifts by 0.003 over these loads: the pinned cavitation node)
+def test_thick_film_load_exponent_at_the_sub_grid_boundary(monkeypatch):
+    # rigid-isoviscous limit: h ~ 1/w, so n = 1 at every load (measured within 2e-4: the
+    # derivative along the grids of cold solves, whose inlet scales with the film; along nodes
+    # fixed in space the truncated inlet leaves n 0.0035 low, and the Newton derivative with
+    # the boundary pinned to its node drifts by 0.003 over these loads)
     for w in (80.0, 100.0, 125.0):
         r = ehl.solve_line_contact(w, R, E_PRIME, 1.0, 0.0, RIGID_OIL)
         assert -r.dh_c_dw * w / r.h_c == pytest.approx(1.0, abs=1e-3)
@@ -163,21 +167,98 @@ def test_thick_film_load_exponent_from_the_secant():
         1.0, abs=1e-3
     )
     # piezoviscous thick films (M 0.26, SRR 57; M 0.03, U 1e-13, SRR 0): against fits of
-    # 1025-node films over +-15 % of the load on one physical grid, the default n (the
-    # secant) is within 0.003; at the second, one 513-node Newton derivative is more than
-    # 0.006 off (the pinned cavitation node's sawtooth)
+    # 1025-node films over +-15 % of the load on one physical grid, the default n is within
+    # 0.003 (the default's derivative follows the grid of cold solves, whose inlet
+    # lengthens with the film; the reference's, nodes fixed in space); at the second, one
+    # 513-node Newton derivative along nodes fixed in space at the sub-grid boundary is within
+    # 0.002 (measured 0.0014), with the boundary pinned to its node more than 0.006 off (the
+    # sawtooth)
     lub = ehl.load_lubricant()
-    for point, newton_off in (((0.264, 1.551e-12, 56.88), None), ((0.03, 1e-13, 0.0), 0.006)):
+    for point, check_single in (((0.264, 1.551e-12, 56.88), False), ((0.03, 1e-13, 0.0), True)):
         w, r_, u, us = _dimensionless_point(*point, lub)
         base = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=1025, extrapolate=False)
         n_ref = solver._fixed_node_exponent(base, np.linspace(0.85, 1.15, 13), 3)
         default = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub)
         assert abs(-default.dh_c_dw * w / default.h_c - n_ref) < 0.003
-        if newton_off is not None:
-            newton = ehl.solve_line_contact(
-                w, r_, E_PRIME, u, us, lub, n_nodes=513, extrapolate=False
-            )
-            assert abs(-newton.dh_c_dw * w / newton.h_c - n_ref) > newton_off
+        if check_single:
+            # the single grid's derivative along the reference's path (nodes fixed in space)
+            monkeypatch.setattr(solver, "CENTRAL_PATH", "physical")
+
+            def single(w=w, r_=r_, u=u, us=us, n_ref=n_ref):
+                r = ehl.solve_line_contact(
+                    w, r_, E_PRIME, u, us, lub, n_nodes=513, extrapolate=False
+                )
+                return abs(-r.dh_c_dw * w / r.h_c - n_ref)
+
+            assert single() < 0.002
+            monkeypatch.setattr(solver, "BOUNDARY_ENVELOPE", False)
+            assert single() > 0.006
+            monkeypatch.setattr(solver, "BOUNDARY_ENVELOPE", True)
+
+
+def test_sub_grid_boundary_removes_the_sawtooth(monkeypatch):
+    # M 0.93, U 9e-12 (piezoviscous-rigid transition), one 513-node grid fixed in space, loads
+    # 1 % apart across a switch of the pinned outlet node (near +1.5 %): with the boundary at
+    # its sub-grid position the load exponent varies smoothly (second differences under 3e-4;
+    # measured 1.1e-4 over +-15 %) and agrees with the difference quotient of the film it gives
+    # within 2e-4 (6e-5 measured); pinned to the node, it jumps (second differences over 3e-3;
+    # 5.9e-3 measured) and misses the difference quotient by up to 2.6e-3
+    lub = ehl.load_lubricant()
+    w, r_, u, us = _dimensionless_point(0.931, 9e-12, 0.0, lub)
+    base = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=513, extrapolate=False)
+    f = np.linspace(0.96, 1.06, 11)
+    # the derivative along the sweep's path
+    monkeypatch.setattr(solver, "CENTRAL_PATH", "physical")
+
+    def sweep():
+        rs = [solver._on_physical_nodes(base, x, extrapolate=False) for x in f]
+        n = np.array([-r.dh_c_dw * r.load_per_length / r.h_c for r in rs])
+        lh = np.log([r.h_c for r in rs])
+        quotient = -(lh[2:] - lh[:-2]) / np.log(f[2:] / f[:-2])
+        return np.max(np.abs(np.diff(n, 2))), np.max(np.abs(n[1:-1] - quotient))
+
+    jumps, off = sweep()
+    assert jumps < 3e-4 and off < 2e-4
+    monkeypatch.setattr(solver, "BOUNDARY_ENVELOPE", False)
+    jumps, off = sweep()
+    assert jumps > 3e-3 and off > 1e-3
+
+
+def test_moved_boundary_system_is_the_moved_factorisation():
+    # the Newton system with the outlet boundary moved one node either way, solved by bordering
+    # on the pinned solution's factorisation, equals that of a new factorisation (1e-10)
+    lub = ehl.load_lubricant()
+    w, r_, u, us = _dimensionless_point(0.931, 9e-12, 0.0, lub)
+    res = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=513, extrapolate=False)
+    st = res._state
+    b, p_h, lam, sig, S = solver._dimensionless(w, r_, E_PRIME, u, us, lub, None)
+    prob = solver._Problem(lam=lam, sig=sig, S=S, p_h=p_h, lub=lub, t=1.0)
+    sysm = solver._System(st["X"], st["Kpi"], prob)
+    ev = sysm.evaluate(st["P"], st["H0"], jacobian=True)
+    active = st["P"][1:-1] <= 0.0
+    fac = solver._factor(ev, active, sysm.dx, single=False)
+    k = int(fac["free"][-1])
+    rng = np.random.default_rng(3)
+    for add, drop in (([k + 1], []), ([], [k]), ([k + 1, k + 2], []), ([], [k - 1, k])):
+        moved = solver._moved_factor(fac, add, drop, sysm.dx)
+        direct = solver._factor(ev, moved["active"], sysm.dx, single=False)
+        rhs = rng.normal(size=moved["free"].size + 1)
+        a, d = moved["solve"](rhs), solver._lu_solve(direct, rhs)
+        assert np.max(np.abs(a - d)) <= 1e-10 * np.max(np.abs(d))
+
+
+def test_film_kernel_by_fft_is_the_dense_product():
+    # the circulant embedding reproduces the Toeplitz product to round-off, and the cubic
+    # central film is exact for the pressure-free film H0 + X^2/2 (linear interpolation
+    # between the nodes around X = 0 would leave H'' dX^2/8 at most)
+    rng = np.random.default_rng(0)
+    for n in (257, 513, 1025):
+        X = np.linspace(-4.1, 1.7, n)
+        sysm = solver._System(X, solver.film_kernel(n, X[1] - X[0]), None)
+        v = rng.uniform(0.0, 1.0, n - 2)
+        dense = sysm.Kpi @ v
+        assert np.max(np.abs(sysm.kernel(v) - dense)) <= 1e-13 * np.max(np.abs(dense))
+        assert sysm.center(np.zeros(n), 0.25) == pytest.approx(0.25, abs=1e-15)
 
 
 def test_heavy_load_exponent_from_the_pair_secants(monkeypatch):
@@ -232,16 +313,18 @@ def test_film_stiffness_routes_agree(definition):
 @pytest.mark.parametrize(
     "point, eps",
     [
-        # thick film, M 0.26, SRR 57: the solver's secant spans +-10 % of the load
-        ((0.264, 1.551e-12, 56.88), 0.1),
+        # thick film, M 0.26, SRR 57: the sub-grid boundary leaves no sawtooth for a small
+        # increment to catch (0.07 % measured at eps = 1e-3; +-10 % is 1 % off, the secant's
+        # curvature error)
+        ((0.264, 1.551e-12, 56.88), 1e-3),
         # heavy load, M 40.5, p_H 1.5 GPa: the pair's secants span w exp(+-0.15) (0.14 %
         # measured; at eps = 1e-3 the increment is 3.5 % off, the sawtooth)
         ((40.51, 2.32e-11, 0.9404), 0.15),
     ],
 )
 def test_film_stiffness_routes_agree_where_a_secant_gives_the_exponent(point, eps):
-    # an increment that spans the pinned-boundary sawtooth agrees with the solver's secant
-    # within 1 %
+    # an increment that spans the thin film's oscillation agrees with the solver's secants,
+    # and a small one with the thick film's derivative at the sub-grid boundary, within 1 %
     lub = ehl.load_lubricant()
     w, r_, u, us = _dimensionless_point(*point, lub)
     r = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub)

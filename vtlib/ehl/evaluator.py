@@ -51,90 +51,63 @@ U 2.7e-11: up to 6 % of K_oil mid-cell, h_c up to 1.2 %).
 
 The cells are solved by ``solve_line_contact`` with its defaults: the grid follows the
 solved film (``n_nodes="auto"``), h_c and h_min are Richardson extrapolated to zero spacing
-and their load exponents extrapolated too, or taken from a secant in thick films (the
-solver's docstring), so a cell is within about 0.1 % of the grid-converged film. Measured
-against direct solves at random points inside the domain (``measure_error``; seeds 1 and 7,
-40 points each), h_c has a median error of 0.028-0.037 % and a worst of 0.30 and 0.50 %; the
-header of the committed table states its own check. Over the default 2000 r/min cycle the
-worst is 0.14 % (notebook 03). Between the nodes of one axis with the other two on nodes
-(``benchmarks/ehl_evaluator_midcells.py``, inside the domain) the worst is 0.73 % between the
-SRR nodes (420 points), 0.32 % between the M nodes (668) and 0.16 % between the U nodes
-(224).
+and their load exponents extrapolated too, each grid's h_c and exponent taken at the outlet
+boundary's sub-grid position (the solver's docstring), so a cell is within about 0.1 % of the
+grid-converged film. Each cell is solved on the grid a cold solve of it builds
+(``reuse_grid=False``, warm-started from the previous cell's load tangent), so that a cell is
+the direct solve at its node, and the load exponent is the derivative along the cold solves'
+grid path (``solver.CENTRAL_PATH``), so that the nodal h_c and the nodal slopes along M
+describe one curve: the interpolant no longer bends between nodes whose h_c and n disagreed
+(before, n of the cells in the piezoviscous-rigid transition was 0.005-0.009 off the
+difference quotient of their h_c, and the M mid-cells up to 13 % off).
+
+Measured against direct solves at random points inside the domain (``measure_error``; seeds 1
+and 7, 40 points each), h_c has a median error of 0.010-0.011 % and a worst of 0.28 and
+0.50 %; the header of the committed table states its own check. Over the default 2000 r/min
+cycle the worst is 0.1-0.13 % (notebook 03). Between the nodes of one axis with the other two on
+nodes (``benchmarks/ehl_evaluator_midcells.py``, inside the domain) the worst is 0.75 %
+between the SRR nodes (420 points), 0.27 % between the M nodes (668) and 0.19 % between the U
+nodes (224).
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
-transition at M about 1-2.5, where h_c rises with load). Over the random points with |n| >=
-0.1 (``measure_error``; seeds 1 and 7, 40 points each, 38 and 35 with |n| >= 0.1) the median
-is 0.08-0.18 % and the worst 1.3 and 2.2 %; n is within 0.006-0.008 of the direct solve's
-(median 0.0005-0.0012). Before the solver's pair secants and the fit above, a 60-point
-seed's worst was 8.9 % (M 40.5, p_H 1.5 GPa; the direct solve's own n was then 0.003-0.006
-off there, see ``PAIR_SECANT_H`` in the solver). Random points miss the narrow features, and
-``benchmarks/ehl_evaluator_midcells.py`` places points between the nodes of one axis with
-the other two on nodes. Between the M nodes (555 points with |n| >= 0.1: the nine coarse U
-nodes, SRR 0, 6.3 and 52) the median is 0.35 % and the worst 13 %, 17 % of the points above
-1 %; in the piezoviscous-rigid transition (M 0.5-2) 44 % of them are above 1 %, the worst at
-U of 9e-12 and above (11-13 %; 3-4 % at lower U). There the direct solves' own h_c along M
-and their Newton load exponent disagree: at U 9e-12, SRR 0, M 0.87-0.95 the difference
-quotient of h_c over 1 % steps of M gives n 0.005-0.009 below the Newton n (the cells'
-discretisation error changes with the load through the adapted domain), and an interpolant
-that honours both the nodal h_c and the nodal n bends between the nodes; against the grid-
-converged load exponent there (fixed-node fits of 1025- and 2049-node films, extrapolated: n
-0.1058 at M 0.931, U 9e-12, SRR 0) the direct solve is 2.4 % off and the evaluator 7.5 %, so
-part of the 11 % the audit shows at that point is the direct solve's, and a fit of g to the
-slopes over the whole M axis (as above M 5.6) made the cycle's worst 8.5 %. Between the U
-nodes (200 points) the median is 0.05 % and the worst 4.8 % (M 1.5, in the transition).
-Between the SRR nodes (364 of the 420 points with |n| >= 0.1) the median is 0.05 % and the
-worst 5.8 %, 7 % of the points above 1 % (with the slope at SRR = 0 that a quadratically
-extrapolated padding layer left there, before the mirrored one: 0.06 %, 6.5 %, 6 %; the
-benchmark's random seed 11 then had one such point, 5.3 % at M 2.5, U 2.7e-11, SRR 0.15, and
-has 0.92 % now). The worst are in the first SRR cells at high U and M 2-5, where n, at
-0.11-0.14 (so that 0.007 of n is 6 % of K_oil), varies along SRR faster than one cell
-follows: at M 2.7, U 2.3e-11 it is flat from SRR 0 to 0.2 and rises by 0.013 to SRR
-0.94; at U 6e-11 it has a bump (0.107 at SRR 0, 0.121 at 0.5, 0.113 at 0.94). A finer SRR
-axis would need the evaluator's SRR interpolation on non-uniform nodes and more lines (an
-axis of 17 nodes everywhere, tried: build time doubled, the mid-cell worst 3.5 % and random-
-point worst 1.0-2.0 %, but the cycle's worst 1.75 %). Over the 2000 r/min cycle (197 angles
-with |n| >= 0.1 on half-degree steps; the direct cycle gives the cold solves, see
-``cycle``): median 0.35 %, worst 1.42 % (0.32 and 1.34 % with the extrapolated layer at
-SRR = 0; the cubic Hermite along ln M used before: 0.47 and 1.97 %);
-``benchmarks/ehl_koil_error_sources.py`` splits this by axis: with M moved onto a node the
-worst angles are within 0.02-0.37 %. What is left is not the resolution of the M axis
-alone: the cells' own n and h_c vary from one node to the next by the direct solve's
-discretisation noise (h_c by about 1e-4, which the Hermite turns into about 0.001 in n mid-
-cell; a fit to the slopes as above does not help in the transition, where n runs from 0.6 to
--0.2 and back within four refined cells and the slopes' integral is not accurate enough).
-Cells solved without grid reuse along M (``reuse_grid=False``, a quarter more build time)
-were not better over the cycle (worst 2.4 %; the cold direct solves' n itself jumps by about
-0.001, and h_c by 5e-4, where the auto grid switches from 513 to 1025 nodes in the
-transition, M 1.05-1.08 at U 9.5e-12), although at the nodes they agree with cold solves
-where the reused grids leave up to 0.005 in n (0.025 at U 2.3e-11, SRR 200), nor was an M
-axis twice as fine over the transition (tried with the cubic Hermite: worst 1.7 %). Against
-grid-converged load exponents (extrapolated fixed-node fits of 1025- and 2049-node films,
-``benchmarks/ehl_load_exponent.py 8``) at the eight half-degree angles where evaluator and
-direct solve differ most: at six, the flank angles where n is -0.12 (128-129 and 231-232
-deg), the evaluator's K_oil is within 0.27 % of the reference and the direct solve's 1.1 %
-off; at the other two (M 5.3) the evaluator is 1.27 % off and the direct solve within
-0.07 %. Before the U axis was refined the
-evaluator was up to 5 % off on the flanks (one coarse U cell spans a factor 2.6 in U, and n
-has a sharp dip along ln U at fixed M). At the film states of the default case's simulated
-cycles (``benchmarks/ehl_evaluator_speeds.py``: 300, 1300, 2300, 3200 and 4000 r/min, 0.5 deg
-steps, the EHL regime, direct solves at the same inputs) the median per angle is 0.1-0.8 % and
-the worst 3.5-7.3 % (M 0.9-2.7: the transition, and at 4000 r/min the first SRR cell at U
-1.9e-11, which was 6.8 % off before the zero slope at SRR = 0), 5-41 % of the angles with
-|n| >= 0.1 above 1 %; the regime median of K_oil, which can fall where n is small, is within
-0.25 % at four of the speeds and 12 % low at 1300 r/min (n 0.06 at the median angle), the
-harmonic mean within 0.41 % at four (at 4000 r/min the regime's compliances, negative over
-part of it, nearly cancel, and the harmonic mean is -4.6e12 against -1.7e12 N/m); h_c within
-0.15 %.
+transition at M about 1-2.5, where h_c rises with load). The target, 1 % against direct
+solves, is met at the median everywhere and not at the worst points:
+
+- random points with |n| >= 0.1 (``measure_error``; seeds 1 and 7, 38 and 35 points): median
+  0.054 and 0.063 %, worst 1.23 and 1.92 %; n within 0.0031-0.0036 of the direct solve's
+  (median 0.0003). The benchmark's seed 11 (19 points): median 0.02 %, worst 0.95 %.
+- between the nodes of one axis (``benchmarks/ehl_evaluator_midcells.py``, points with
+  |n| >= 0.1): along SRR (364 points) median 0.01 %, worst 6.3 %, 4 % of the points above 1 %;
+  along M (556) median 0.04 %, worst 5.6 %, 4 % above 1 %; along U (200) median 0.02 %, worst
+  8.0 %, 3 % above 1 %. The worst are in the transition at high U (M 1.2-1.5, U 2.3e-11 and
+  above, where n dips to -0.26 and is sharp along ln M and ln U), in the first SRR cells at
+  high U and M 2-5 (n 0.11-0.14 varies along SRR faster than one cell follows: at M 2.7,
+  U 2.3e-11 it is flat from SRR 0 to 0.2 and rises by 0.013 to SRR 0.94), and at M 31-42,
+  U 6e-11 with sliding (n 0.22-0.28).
+- the 2000 r/min cycle (197 angles with |n| >= 0.1 on half-degree steps, against cold
+  solves): median 0.27 %, worst 1.31 % (M 1.5, the flank; ``benchmarks/ehl_koil_error_sources.py``
+  moves the worst angles onto table nodes: with M and U on nodes they are within 0.00-0.86 %).
+- the film states of the default case's simulated cycles
+  (``benchmarks/ehl_evaluator_speeds.py``: 300, 1300, 2300, 3200 and 4000 r/min, 0.5 deg
+  steps, the EHL regime, direct solves at the same inputs): median per angle 0.05-0.54 %,
+  worst 1.8-4.9 % (M 1.5-2.6, the transition), 2-33 % of the angles with |n| >= 0.1 above
+  1 %; the regime median of K_oil, which can fall where n is small, within 1.5 % at four of
+  the speeds and 7 % low at 1300 r/min (n 0.03 at the median angle); h_c within 0.14 %.
+
+Before the sub-grid boundary, the cubic central film and the cold-grid path (the previous
+table): seeds 1 and 7 worst 1.29 and 2.19 % (median 0.08-0.18 %), M mid-cells worst 13 %
+(17 % of the points above 1 %), the 2000 r/min cycle worst 1.42 % (median 0.35 %), the
+simulated cycles worst 3.5-7.3 %.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: 94-108 CPU seconds of solves in seven builds on this machine
-when it was idle (107 of the 117 lines of 29 cells, the others beyond U_SLIDE_MAX), 48-55 s
-wall on two cores, under the minute aimed at (``benchmarks/ehl_build.py``). Before the solver
-assembled its Newton matrix with a compiled kernel (``solver._assemble_block``) a build took
-62-64 s (121-123 CPU s), measured back to back with the present one. When the machine is busy
-a build has taken two to three times as long. The header records the build's own.
+it runs on two processes: 93-95 CPU seconds of solves in three builds on this machine when it
+was idle (107 of the 117 lines of 29 cells, the others beyond U_SLIDE_MAX), 47-48 s wall on
+two cores, under the minute aimed at (``benchmarks/ehl_build.py``). The sub-grid boundary
+costs about 40 % more per solve; the FFT film kernel (from 513 nodes) and the warm start of
+each cell from the previous cell's load tangent pay for it. When the machine is busy a build
+has taken two to three times as long. The header records the build's own.
 
 Outside the table:
 
@@ -741,7 +714,13 @@ def _solve_point(M, U, srr, lub, ep, R=0.02, n_nodes=TABLE_NODES, previous=None)
     w = M * math.sqrt(2.0 * U) * ep * R
     if n_nodes != "auto":
         n_nodes = max(n_nodes, nodes_needed(w, R, ep, u, lub))
-    return solve_line_contact(w, R, ep, u, srr * u, lub, n_nodes=n_nodes, previous=previous), (
+    # on the grid a cold solve builds (warm-started from ``previous``'s load tangent): a cell
+    # is then the direct solve at its node, and its h_c and load exponent follow the same
+    # grid path along M (the exponent's, see solver.CENTRAL_PATH); a reused grid left the
+    # exponent up to 0.005 off the cold solve's
+    return solve_line_contact(
+        w, R, ep, u, srr * u, lub, n_nodes=n_nodes, previous=previous, reuse_grid=False
+    ), (
         w,
         R,
         u,
@@ -950,7 +929,9 @@ def build_table(
         "n_nodes": n_nodes,
         "grid": "solve_line_contact(n_nodes='auto'): nodes_needed, doubled while the solved "
         "film is too thin for the spacing; Richardson extrapolation of h_c, h_min and their "
-        "load derivatives with the solve on every other node",
+        "load derivatives with the solve on every other node; each cell on the grid a cold "
+        "solve builds (reuse_grid=False), h_c and its load exponent at the outlet boundary's "
+        "sub-grid position, the exponent along the cold solves' grid path",
         "cells per grid size (nodes: cells)": dict(sorted(grids.items(), key=lambda t: int(t[0]))),
         "lines solved (U, SRR)": f"{len(jobs)} of {Us.size * Ss.size}; the others, beyond "
         "the sliding number U SRR max, continued along ln(1 + SRR) by quadratic extrapolation",

@@ -22,20 +22,29 @@ pressurised nodes in the linear system (assembled in one pass by a compiled kern
 ``_assemble_block``, and factorised in single precision from
 SINGLE_PRECISION_NODES of them: the steps are then accurate to about 1e-6, which the iteration
 corrects; double precision if such a step gives no descent), backtracking line search that
-keeps H > 0, the Jacobian kept while it contracts (chord steps). Warm start from a previous
-result: on its grid when that still suits the regime, from the previous solution's load tangent
-when only the load changed, else from its pressure stretched with the pressure zone and
-interpolated onto the new grid; if that fails, a cold start, and then continuation in the
-pressure-viscosity coupling (ln eta scaled by t from 0 to 1). The load derivatives solve the
-Newton system at the solution, by iterative refinement on the last factorisation (a chord one
-when it is still close) with double-precision products: h_c's along nodes fixed in space (the
-discrete cavitation boundary, pinned to a node, then crosses a node only every ~12 % of the
-load, so the sawtooth it leaves in the derivative is +-0.002 in the load exponent on 513 nodes,
-against +-0.013-0.025 on nodes fixed in Hertz units), h_min's and the warm-start tangent along
-nodes fixed in Hertz units (which follow the outlet constriction). In thick films, where that
-derivative (one active set) is still a sawtooth in the load, the load exponents come from a
-secant instead, and in thin elastic films (heavy load) h_c's from the secants of the
-Richardson pair (``extrapolate`` below).
+keeps H > 0, the Jacobian kept while it contracts (chord steps). The film kernel is applied by
+FFT (circulant embedding) from FFT_NODES nodes. Warm start from a previous result: on its grid
+when that still suits the regime, from the previous solution's load tangent when only the load
+changed (on a new grid: interpolated onto it), else from its pressure stretched with the
+pressure zone and interpolated onto the new grid; if that fails, a cold start, and then
+continuation in the pressure-viscosity coupling (ln eta scaled by t from 0 to 1). The load
+derivatives solve the Newton system at the solution, by iterative refinement on the last
+factorisation (a chord one when it is still close) with double-precision products: h_c's along
+nodes fixed in space, h_min's and the warm-start tangent along nodes fixed in Hertz units
+(which follow the outlet constriction). The central film h_c is the cubic interpolant of the
+nodal film at x = 0.
+
+The discrete cavitation boundary is pinned to a node, and the Newton derivative of one active
+set is a sawtooth in the load that jumps each time the boundary crosses a node (+-0.002-0.007 in
+the load exponent along nodes fixed in space, +-0.013-0.025 along nodes fixed in Hertz units).
+The Reynolds condition makes the film stationary in the boundary's position, so h_c and its
+derivative are taken at the boundary's sub-grid position instead (``_boundary_envelope``: the
+maximum over the solutions with the last pressurised node moved by up to two nodes, found on
+the same factorisation by bordering); that removes the sawtooth (the load exponent then
+agrees with the difference quotient of h_c on one grid within about 1e-4). In thin elastic
+films (heavy load), where the Richardson pair's derivatives still oscillate with the load
+(+-0.005 at M 40, a source other than the outlet boundary), h_c's exponent comes from the
+secants of the pair (``extrapolate`` below).
 
 The computational domain adapts to the regime: the inlet spans 3.5 + 12 to 24 sqrt(2 H_est)
 Hertz half-widths (tens of them in the rigid-isoviscous regime, a few at heavy load), the
@@ -49,6 +58,7 @@ from dataclasses import dataclass, field, replace
 
 import numba
 import numpy as np
+import scipy.fft as sfft
 import scipy.linalg as sla
 
 from vtlib import _validate as V
@@ -63,27 +73,15 @@ NODES_PER_SQRT_2H = 15.0
 # about 0.5 % of the fine-grid limit down to sqrt(2 H_c)/dX = 7, measured at M = 56, SRR = 115)
 FILM_NODES_PER_SQRT_2H = 8.0
 MIN_AUTO_NODES = 513
-# Hertzian films (Moes's estimate) between which the load exponents pass from the Richardson
-# pair's to the thick-film secant's (linear blend). Below, their grid error is second order
-# through the piezoviscous-rigid transition (at M 1-2 one 513-node grid leaves n 0.005-0.02
-# high; extrapolated, within about 0.004 of the grid-converged value, measured against fits of
-# 1025- and 2049-node films over +-4 % of the load). Above, the pinned cavitation node
-# dominates: n jumps by about 0.025 each time the boundary crosses a node, more on the
-# every-other-node grid, and extrapolation would amplify it
-DERIVATIVE_BLEND_H = (2.5, 4.0)
-# relative load step of the secant that gives the load exponents in thicker films
-# (_secant_exponents): one tooth of the pinned-boundary sawtooth spans about 14 % of the load on
-# 513 nodes; +-10 % leaves 0.002-0.006 in n against fits of 2049-node films on the same
-# physical grid (Newton: up to 0.014), and the rigid-isoviscous n = 1 within 0.0007
-SECANT_STEP = 0.10
 # Moes's Hertzian films below which the load exponent of h_c comes from the Richardson pair's
 # secants (_pair_secant_exponent), fully below the first, blended linearly up to the second.
-# In such thin elastic films the Newton derivative of each grid carries the pinned cavitation
-# node's sawtooth, the coarse partner's twice as large, and the extrapolation passes a third of
-# it on: the exponent jumped by up to +-0.01 (7 % of K_oil) between loads 2 % apart at M 30-60,
-# U 2.3e-11 (H 0.04-0.07), and was 0.003-0.006 off fits of 1025- and 2049-node films; the
-# pair's secants, each spanning about two teeth, leave +-0.0006 and are within 0.0011 of those
-# fits. Above the second the Newton pair is left: its sawtooth is +-0.0004 at H 0.1-0.3, and
+# In such thin elastic films the Newton derivatives of the pair oscillate with the load (not
+# the outlet boundary's sawtooth: the sub-grid boundary leaves them as they are), the coarse
+# partner's more, and the extrapolation passes a third of it on: the exponent jumped by up to
+# +-0.005-0.01 (4-7 % of K_oil) between loads 2 % apart at M 30-60, U 2.3e-11 (H 0.04-0.07),
+# and was 0.003-0.006 off fits of 1025- and 2049-node films; the pair's secants, each spanning
+# about two periods, leave +-0.0006 and are within 0.0011 of those fits. Above the second the
+# Newton pair is left: its oscillation is +-0.0004 at H 0.1-0.3, and
 # the secant's own error, (SECANT_LOG_STEP^2/6) d^2 n/d(ln w)^2, is not small where n curves
 # (0.005 low at H 0.47, M 3.6, U 1e-13, against 0.0005 for the Newton pair)
 PAIR_SECANT_H = (0.05, 0.1)
@@ -109,9 +107,22 @@ SINGLE_PRECISION_NODES = 400
 # _fixed_node_exponent, at flank angles of the default cycle and random transition points;
 # at H 2.36, M 1.2, n -0.136: 0.0061 against 0.0016; at H 0.81-0.83, n 0.155, flank angles
 # of the 2000 r/min cycle: 0.0024-0.0037 against 0.0002; at H 0.76 0.0010, at H 0.4-0.56
-# within 0.0008 on 513 nodes). Above, DERIVATIVE_BLEND_H takes over
+# within 0.0008 on 513 nodes; these figures predate the sub-grid boundary)
 TRANSITION_H = (0.75, 2.5)
 TRANSITION_NODES = 1025
+# h_c and its load derivative at the outlet boundary's sub-grid position
+# (_boundary_envelope), in place of those with the boundary pinned to a node
+BOUNDARY_ENVELOPE = True
+# complementarity tolerance of the solutions with the outlet boundary moved (the films they
+# give enter h_c* through differences of 1e-3-1e-5 of h_c; 1e-7 in pressure moves h_c by
+# about 1e-8 relative)
+VIRTUAL_TOL = 1e-7
+# the grid path of h_c's load derivative: "domain", that of cold solves (the derivative of
+# the h_c the solver returns, its truncated inlet included), or "physical", nodes fixed in
+# space (_derivative_wrt_load)
+CENTRAL_PATH = "domain"
+# nodes from which the film kernel is applied by FFT (System.kernel)
+FFT_NODES = 513
 
 
 class EHLConvergenceError(RuntimeError):
@@ -209,6 +220,21 @@ def film_kernel(n, dx):
     return sla.toeplitz(col[np.abs(np.arange(n) - 1)], col[1 : n - 1])
 
 
+def _lagrange_at_zero(x):
+    """Weights of the Lagrange interpolation through the nodes ``x`` at 0."""
+    k = x.size
+    return np.array(
+        [np.prod([(0.0 - x[m]) / (x[j] - x[m]) for m in range(k) if m != j]) for j in range(k)]
+    )
+
+
+def _center_weights(X):
+    """Nodes and weights of the cubic (four-point Lagrange) interpolation at X = 0."""
+    i = int(np.searchsorted(X, 0.0)) - 1  # X[i] <= 0 < X[i+1]
+    idx = np.arange(i - 1, i + 3)
+    return idx, _lagrange_at_zero(X[idx])
+
+
 def _moes_hc_hertzian(M, L):
     """Moes central film in Hertzian units H = h R / b^2 = pi H_Moes / (8 M)."""
     hri = 3.0 / M
@@ -234,28 +260,35 @@ class _Problem:
     t: float  # pressure-viscosity continuation parameter (1: full)
 
 
-def _props(P, prob):
-    """rho, d rho/dP, ln eta, d ln eta/dP (relative to ambient) at dimensionless P."""
+def _props(P, prob, derivatives=True):
+    """rho, d rho/dP, ln eta, d ln eta/dP (relative to ambient) at dimensionless P (the
+    derivatives None without ``derivatives``)."""
     lub = prob.lub
     p = np.maximum(P, 0.0) * prob.p_h
     pos = P > 0
+    drho = dleta = None
     if lub.density_model == "incompressible":
         rho = np.ones_like(P)
-        drho = np.zeros_like(P)
+        if derivatives:
+            drho = np.zeros_like(P)
     else:
         a, b = 5.9e8, 1.34
         rho = (a + b * p) / (a + p)
-        drho = np.where(pos, a * (b - 1.0) / (a + p) ** 2 * prob.p_h, 0.0)
+        if derivatives:
+            drho = np.where(pos, a * (b - 1.0) / (a + p) ** 2 * prob.p_h, 0.0)
     if lub.viscosity_model == "barus":
         leta = lub.alpha * p
-        dleta = np.where(pos, lub.alpha * prob.p_h, 0.0)
+        if derivatives:
+            dleta = np.where(pos, prob.t * lub.alpha * prob.p_h, 0.0)
     else:
         c = math.log(lub.eta0) + 9.67
         z = lub.roelands_z
         q = 1.0 + p / ROELANDS_P0
-        leta = c * (q**z - 1.0)
-        dleta = np.where(pos, c * z * q ** (z - 1.0) / ROELANDS_P0 * prob.p_h, 0.0)
-    return rho, drho, prob.t * leta, prob.t * dleta
+        qz = q**z
+        leta = c * (qz - 1.0)
+        if derivatives:
+            dleta = np.where(pos, prob.t * c * z * (qz / q) / ROELANDS_P0 * prob.p_h, 0.0)
+    return rho, drho, prob.t * leta, dleta
 
 
 @numba.njit(cache=True, nogil=True)
@@ -297,11 +330,67 @@ class _System:
         self.dx = X[1] - X[0]
         # d H / d P at interior columns (boundary pressures are fixed at 0): film_kernel
         self.Kpi = Kpi
+        self._kernel_fft = None
         self.prob = prob
         self.x2 = 0.5 * X**2
+        # second-order upwind weights of the wedge term, first order at the first interior node
+        c0 = np.full(self.n - 2, 1.5 / self.dx)
+        c1 = np.full(self.n - 2, -2.0 / self.dx)
+        c2 = np.full(self.n - 2, 0.5 / self.dx)
+        c0[0], c1[0], c2[0] = 1.0 / self.dx, -1.0 / self.dx, 0.0
+        self.upwind = (c0, c1, c2)
+        # the central film, H at X = 0, by cubic interpolation of the nodal film: X = 0 is
+        # rarely a node, and linear interpolation leaves up to H'' dX^2/8 (1e-4 of h_c in the
+        # piezoviscous-rigid transition on 513 nodes), an error that changes with the grid's
+        # offset from X = 0 and so with the load (the film formula itself at X = 0 is worse:
+        # off the cell centres piecewise constant pressure is first order)
+        idx, wts = self.center_weights = _center_weights(X)
+        self.center_row = wts @ Kpi[idx]
+        self.center_x2 = float(wts @ self.x2[idx])
+
+    def kernel(self, v):
+        """Kpi @ v (v over the interior nodes): by FFT (circulant embedding of the symmetric
+        Toeplitz kernel) from FFT_NODES nodes, 2-25 times faster than the dense product on
+        513-2049 nodes, to round-off (1e-15 relative)."""
+        n = self.n
+        if n < FFT_NODES:
+            return self.Kpi @ v
+        if self._kernel_fft is None:
+            N = sfft.next_fast_len(2 * n - 1, real=True)
+            c = np.zeros(N)
+            c[: n - 1] = self.Kpi[1:, 0]  # dH_i/dP_1 = col[|i - 1|]
+            c[N - n + 2 :] = c[1 : n - 1][::-1]
+            self._kernel_fft = (N, sfft.rfft(c))
+        N, fc = self._kernel_fft
+        u = np.zeros(N)
+        u[1 : n - 1] = v
+        return sfft.irfft(fc * sfft.rfft(u), N)[:n]
 
     def film(self, P, H0):
-        return H0 + self.x2 + self.Kpi @ P[1:-1]
+        return H0 + self.x2 + self.kernel(P[1:-1])
+
+    def center(self, P, H0):
+        """The film at X = 0."""
+        return H0 + self.center_x2 + float(self.center_row @ P[1:-1])
+
+    def center_derivative(self, P, dP, dH0, path=None):
+        """d H(0)/dw for d(P, H0)/dw from :func:`_derivative_wrt_load` (same ``path``): the
+        nodal derivatives of :func:`_film_derivative` interpolated as H, and the change of
+        the interpolation weights as the nodes move past X = 0 (none for a scaling about 0)."""
+        d = dH0 + float(self.center_row @ dP[1:-1])
+        if path is not None:
+            dc, dd = path
+            idx, wts = self.center_weights
+            X = self.X[idx]
+            KP = float(self.center_row @ P[1:-1])
+            d += float(wts @ (X * (X * dc + dd))) + dc * (KP - 0.5)
+            if dd:
+                # the weights at X = 0 of the nodes shifted by dd (per unit load)
+                h = 1e-6 * (np.max(X) - np.min(X))
+                dwts = (_lagrange_at_zero(X + h) - _lagrange_at_zero(X - h)) / (2.0 * h)
+                Hn = self.x2[idx] + self.Kpi[idx] @ P[1:-1]
+                d += dd * float(dwts @ Hn)
+        return d
 
     def evaluate(self, P, H0, jacobian=False, H=None):
         """Reynolds residual A at interior nodes (and its pieces for the Jacobian); ``H``: the
@@ -311,24 +400,28 @@ class _System:
             H = self.film(P, H0)
         if np.min(H) <= 0.0:
             return None
-        rho, drho, leta, dleta = _props(P, prob)
+        rho, drho, leta, dleta = _props(P, prob, jacobian)
         eta = np.exp(leta)
-        y2 = (eta * prob.S / H) ** 2
-        phi = np.sqrt(1.0 + y2)
-        eps = rho * H**3 * phi / eta
-        epl = 0.5 * (eps[1:-1] + eps[:-2])  # i-1/2
-        epr = 0.5 * (eps[1:-1] + eps[2:])  # i+1/2
+        if prob.S:
+            y2 = (eta * prob.S / H) ** 2
+            eps = rho * H**3 * np.sqrt(1.0 + y2) / eta
+        else:
+            y2 = 0.0
+            eps = rho * H**3 / eta
+        eps_h = 0.5 * (eps[1:] + eps[:-1])  # i+1/2 for i = 0..n-2
+        epl = eps_h[:-1]  # i-1/2
+        epr = eps_h[1:]  # i+1/2
         Pi = P[1:-1]
-        A = (epr * (P[2:] - Pi) - epl * (Pi - P[:-2])) / dx**2
+        dP = np.diff(P)
+        A = (epr * dP[1:] - epl * dP[:-1]) / dx**2
         q = rho * H
         # second-order upwind wedge term, first order at the first interior node
-        c0 = np.full(self.n - 2, 1.5 / dx)
-        c1 = np.full(self.n - 2, -2.0 / dx)
-        c2 = np.full(self.n - 2, 0.5 / dx)
-        c0[0], c1[0], c2[0] = 1.0 / dx, -1.0 / dx, 0.0
-        qm2 = np.concatenate(([0.0], q[:-3]))
-        wedge = c0 * q[1:-1] + c1 * q[:-2] + c2 * qm2
-        A = A - prob.lam * wedge - prob.sig * rho[1:-1]
+        c0, c1, c2 = self.upwind
+        wedge = c0 * q[1:-1] + c1 * q[:-2]
+        wedge[1:] += c2[1:] * q[:-3]
+        A -= prob.lam * wedge
+        if prob.sig:
+            A -= prob.sig * rho[1:-1]
         out = {"A": A, "H": H}
         if not jacobian:
             return out
@@ -399,7 +492,7 @@ class _System:
 
         def matvec(v):
             """d A / d P times v (v over the interior nodes) without forming the matrix."""
-            Gv = G @ v
+            Gv = self.kernel(v)
             y = bm1 * Gv[:-2] + b0 * Gv[1:-1] + bp1 * Gv[2:] + dl * v
             y[1:] += bm2[1:] * Gv[: m - 1] + lo[1:] * v[:-1]
             y[:-1] += up[:-1] * v[1:]
@@ -574,6 +667,8 @@ def _lu_solve(fac, rhs):
     Newton matrices): enough for a Newton or chord step, which the iteration corrects; where
     the exact answer matters (the load derivatives) :func:`_solve_at_solution` refines it on
     double-precision products."""
+    if "solve" in fac:
+        return fac["solve"](rhs)
     if fac.get("single"):
         return sla.lu_solve(fac["lu"], rhs.astype(np.float32), check_finite=False).astype(float)
     return sla.lu_solve(fac["lu"], rhs, check_finite=False)
@@ -706,29 +801,55 @@ def _newton(sysm, P, H0, tol, max_iter, plain=False, final_factor=True):
     return P, H0, it, True, m0, fac
 
 
-def _derivative_wrt_load(sysm, P, H0, w, args, fac, physical=False):
+def _physical_path(w):
+    """The grid path of nodes fixed in space, as (dc/dw, d delta/dw) of X -> c X + delta
+    (Hertz units, b ~ w^(1/2)): c = (w0/w)^(1/2)."""
+    return -0.5 / w, 0.0
+
+
+def _domain_path(w, R, ep, ue, lub, squeeze_only):
+    """The grid path of cold solves (:func:`_domain` of Moes's film at each load, the node
+    count fixed), as (dc/dw, d delta/dw) of X -> c X + delta: the path along which the
+    solver's own h_c(w) runs, its truncated inlet and its spacing included."""
+    if squeeze_only:
+        return 0.0, 0.0
+    ends = [
+        _domain(_moes_hc_hertzian(*moes_groups(ww, R, ep, ue, lub)), False)
+        for ww in (w * (1.0 + 1e-6), w * (1.0 - 1e-6))
+    ]
+    (a0, b0) = _domain(_moes_hc_hertzian(*moes_groups(w, R, ep, ue, lub)), False)
+    c = [(b - a) / (b0 - a0) for a, b in ends]
+    d = [a - ci * a0 for (a, _), ci in zip(ends, c, strict=True)]
+    dw = 2e-6 * w
+    return (c[0] - c[1]) / dw, (d[0] - d[1]) / dw
+
+
+def _derivative_wrt_load(sysm, P, H0, w, args, fac, path=None, guess=None, rtol=1e-10):
     """d(P, H0)/dw from the converged system: J dz = -dF/dw.
 
-    Default: on nodes fixed in Hertz units (the tangent that predicts the next solve on the
-    same grid). ``physical``: on nodes fixed in space, i.e. X scaled by c = (w0/w)^(1/2)
-    as b ~ w^(1/2), with the kernel K(c dX) = c (K(dX) + dX ln c) and the load integral
-    c dX sum P. The discrete cavitation boundary, pinned to a node, moves across the nodes
-    far more slowly in space than in Hertz units, so the derivative along this path is
-    much closer to the smooth (grid-converged) one: a sawtooth of about +-0.002 in the load
-    exponent on 513 nodes in the piezoviscous-rigid transition, against +-0.013-0.025 on
-    Hertz-fixed nodes."""
+    ``path``: how the grid moves with the load, (dc/dw, d delta/dw) of the nodes
+    X -> c X + delta in Hertz units (:func:`_physical_path`, :func:`_domain_path`), with the
+    kernel K(c dX) = c (K(dX) + dX ln c) and the load integral c dX sum P; default: nodes
+    fixed in Hertz units (the tangent that predicts the next solve on the same grid). The
+    discrete cavitation boundary, pinned to a node, moves across the nodes far more slowly in
+    space than in Hertz units, so the derivative of one active set is a sawtooth of about
+    +-0.002-0.007 in the load exponent on 513 nodes along nodes fixed in space, against
+    +-0.013-0.025 on Hertz-fixed nodes, before the sub-grid boundary
+    (:func:`_boundary_envelope`) removes it. ``guess``: a nearby system's d(P, H0)/dw to start
+    the refinement from, with ``rtol`` its tolerance (:func:`_solve_at_solution`)."""
     R, ep, ue, us, lub, squeeze = args
     dw = 1e-6 * w
-    KP = sysm.Kpi @ P[1:-1]
+    KP = sysm.kernel(P[1:-1])
     log_term = sysm.dx * float(np.sum(P[1:-1])) / math.pi
+    dc, dd = (0.0, 0.0) if path is None else path
     out = []
     for ww in (w + dw, w - dw):
         b, p_h, lam, sig, S = _dimensionless(ww, R, ep, ue, us, lub, squeeze)
         prob = _Problem(lam=lam, sig=sig, S=S, p_h=p_h, lub=lub, t=1.0)
-        if physical:
-            # the film on the scaled nodes: Kpi(c dX) P = c (Kpi P - ln c dX sum P / pi)
-            c = math.sqrt(w / ww)
-            sp = _System(sysm.X * c, sysm.Kpi, prob)
+        if path is not None:
+            # the film on the moved nodes: Kpi(c dX) P = c (Kpi P - ln c dX sum P / pi)
+            c = 1.0 + dc * (ww - w)
+            sp = _System(sysm.X * c + dd * (ww - w), sysm.Kpi, prob)
             H = H0 + sp.x2 + c * (KP - math.log(c) * log_term)
         else:
             sp = _System(sysm.X, sysm.Kpi, prob)
@@ -736,33 +857,33 @@ def _derivative_wrt_load(sysm, P, H0, w, args, fac, physical=False):
         out.append(sp.evaluate(P, H0, H=H)["A"])
     dA_dw = (out[0] - out[1]) / (2 * dw)
     free = fac["free"]
-    # the load equation c dX sum P = pi/2: d/dw of its left side at fixed P is -pi/(4 w)
-    # on the physical path, nothing on Hertz-fixed nodes
-    rhs = np.append(-dA_dw[free], 0.25 * math.pi / w if physical else 0.0)
-    sol = _solve_at_solution(sysm, fac, rhs, P, H0)
+    # the load equation c dX sum P = pi/2: d/dw of its left side at fixed P is dc/dw pi/2
+    rhs = np.append(-dA_dw[free], -0.5 * math.pi * dc)
+    x0 = None if guess is None else np.append(guess[0][1:-1][free], guess[1])
+    sol = _solve_at_solution(sysm, fac, rhs, P, H0, x0=x0, rtol=rtol)
     dP = np.zeros(sysm.n)
     dP[1:-1][free] = sol[:-1]
     return dP, float(sol[-1])
 
 
-def _film_derivative(sysm, P, dP, dH0, w, physical):
+def _film_derivative(sysm, P, dP, dH0, w, path=None):
     """dH/dw at the nodes for d(P, H0)/dw from :func:`_derivative_wrt_load` (same path)."""
-    Kpi = sysm.Kpi
-    dH = dH0 + Kpi @ dP[1:-1]
-    if physical:
-        # H = H0 + (c X)^2/2 - K(c dX) P / pi, dc/dw = -1/(2 w) at c = 1, dX sum P = pi/2
-        dH += (0.5 - sysm.X**2 - Kpi @ P[1:-1]) / (2.0 * w)
+    dH = dH0 + sysm.kernel(dP[1:-1])
+    if path is not None:
+        # H = H0 + (c X + delta)^2/2 - K(c dX) P / pi at c = 1, delta = 0, dX sum P = pi/2
+        dc, dd = path
+        dH += sysm.X * (sysm.X * dc + dd) + dc * (sysm.kernel(P[1:-1]) - 0.5)
     return dH
 
 
-def _solve_at_solution(sysm, fac, rhs, P, H0):
+def _solve_at_solution(sysm, fac, rhs, P, H0, x0=None, rtol=1e-10):
     """Solve the Newton system at the solution for ``rhs`` (free nodes, then the load row).
 
     With a chord factorisation from near the solution (``fac["exact"]`` holds the Jacobian
     at the solution), iterative refinement on the exact products converges to the exact
-    system's answer (relative residual 1e-10; round-off leaves about 5e-12); it falls back to
-    a new factorisation if it does not within 12 sweeps."""
-    sol = _lu_solve(fac, rhs)
+    system's answer (relative residual ``rtol``; round-off leaves about 5e-12), from ``x0``
+    if given; it falls back to a new factorisation if it does not within 12 sweeps."""
+    sol = _lu_solve(fac, rhs) if x0 is None else x0
     ev = fac.get("exact")
     if ev is None and fac.get("single"):
         ev = fac["ev"]  # a single-precision LU at the solution: refine on its own Jacobian
@@ -777,15 +898,18 @@ def _solve_at_solution(sysm, fac, rhs, P, H0):
         r = rhs - np.append(
             ev["J_matvec"](v)[free] + ev["J_H0"][free] * sol[-1], sysm.dx * np.sum(sol[:-1])
         )
-        if float(np.max(np.abs(r))) <= 1e-10 * scale:
+        if float(np.max(np.abs(r))) <= rtol * scale:
             return sol
         sol = sol + _lu_solve(fac, r)
     exact = _factor(ev, fac["active"], sysm.dx, single=False)
     return _lu_solve(exact, rhs)
 
 
-def _interp_center(X, H):
-    return float(np.interp(0.0, X, H))
+def _vertex(a, b0, c):
+    """Vertex (t, value) of the parabola through (-1, a), (0, b0), (1, c); den = a - 2 b0 + c
+    must not be 0."""
+    den = a - 2 * b0 + c
+    return (a - c) / (2 * den), b0 - (a - c) ** 2 / (8 * den)
 
 
 def _hmin(X, H):
@@ -796,10 +920,8 @@ def _hmin(X, H):
     i = int(np.argmin(H))
     if 0 < i < H.size - 1:
         a, b0, c = H[i - 1], H[i], H[i + 1]
-        den = a - 2 * b0 + c
-        if den > 0:
-            t = (a - c) / (2 * den)
-            hv = b0 - (a - c) ** 2 / (8 * den)
+        if a - 2 * b0 + c > 0:
+            t, hv = _vertex(a, b0, c)
             # an unresolved (too sharp) constriction can put the vertex far below the
             # nodes: then the smallest nodal film is reported
             if hv >= 0.5 * b0:
@@ -814,6 +936,177 @@ def _at_vertex(F, i, t):
             F[i] + t * (F[i + 1] - F[i - 1]) / 2 + t**2 * (F[i + 1] - 2 * F[i] + F[i - 1]) / 2
         )
     return float(F[i])
+
+
+def _moved_factor(fac, add, drop, dx):
+    """The Newton system of ``fac``'s free set with the interior nodes ``add`` made free and
+    ``drop`` made active (the outlet boundary moved), on ``fac``'s factorisation and
+    Jacobian, by bordering: the added nodes' rows and columns and a multiplier per removed
+    node (whose equation is dropped and whose pressure is held), solved through the Schur
+    complement of that border. A factorisation for :func:`_newton_step` and
+    :func:`_solve_at_solution` (``"solve"``); the border costs a few solves on the LU, not a
+    new LU."""
+    ev = fac["ev"]
+    free = fac["free"]
+    nf, m = free.size, fac["m"]
+    active = fac["active"].copy()
+    active[add] = False
+    active[drop] = True
+    new_free = np.nonzero(~active)[0]
+    add = np.asarray(add, dtype=int)
+    drop = np.searchsorted(free, drop)  # positions in ``free``
+    a = add.size
+    nb = a + drop.size
+    B = np.zeros((nf + 1, nb))
+    C = np.zeros((nb, nf + 1))
+    D = np.zeros((nb, nb))
+    if a:
+        for c, j in enumerate(add):
+            e = np.zeros(m)
+            e[j] = 1.0
+            B[:nf, c] = ev["J_matvec"](e)[free]
+        B[nf, :a] = dx
+        rows = ev["J_rows"](add)
+        C[:a, :nf] = rows[:, free]
+        C[:a, nf] = ev["J_H0"][add]
+        D[:a, :a] = rows[:, add]
+    B[drop, a + np.arange(drop.size)] = 1.0
+    C[a + np.arange(drop.size), drop] = 1.0
+    Z = _lu_solve(fac, B)
+    schur = D - C @ Z
+    keep = np.nonzero(~active[free])[0]  # positions in ``free`` of the nodes still free
+    in_new_keep = np.searchsorted(new_free, free[keep])
+    in_new_add = np.searchsorted(new_free, add)
+
+    def solve(rhs):
+        """rhs over the new free nodes, then the load row."""
+        rF = np.zeros(nf + 1)
+        rF[keep] = rhs[in_new_keep]
+        rF[nf] = rhs[-1]
+        r2 = np.zeros(nb)
+        r2[:a] = rhs[in_new_add]
+        y0 = _lu_solve(fac, rF)
+        z = np.linalg.solve(schur, r2 - C @ y0)
+        y = y0 - Z @ z
+        out = np.empty(new_free.size + 1)
+        out[in_new_keep] = y[keep]
+        out[in_new_add] = z[:a]
+        out[-1] = y[nf]
+        return out
+
+    return {
+        "free": new_free,
+        "act": np.nonzero(active)[0],
+        "active": active,
+        "matvec": ev["J_matvec"],
+        "m": m,
+        "diag": fac["diag"],
+        "solve": solve,
+    }
+
+
+def _fixed_set_solution(sysm, fac, start, add, drop, tol, derivative):
+    """The discrete problem solved with ``fac``'s active set changed by ``add`` and ``drop``
+    (:func:`_moved_factor`; complementarity not enforced: a forced free node may carry a
+    small negative pressure), by chord steps on ``fac`` from ``start`` = (P, H0, its
+    residual A) nearby; returns (P, H0, A, factor for the load derivative if ``derivative``)
+    or None. From the solution with the outlet boundary a node or two away the steps contract
+    by about 1e-2 each (measured over the regimes of the table)."""
+    dx = sysm.dx
+    mf = _moved_factor(fac, add, drop, dx)
+    free = mf["free"]
+    P, H0, A = start
+    for _ in range(16):
+        dP, dH0 = _newton_step(mf, A, P, dx)
+        P, H0 = P + dP, H0 + dH0
+        ev = sysm.evaluate(P, H0)
+        if ev is None or not math.isfinite(H0):
+            return None
+        A = ev["A"]
+        r = max(
+            float(np.max(np.abs(A[free] / mf["diag"][free]))),
+            abs(dx * np.sum(P) - 0.5 * math.pi),
+        )
+        if r < tol:
+            if not derivative:
+                return P, H0, A, None
+            # refined on the Jacobian at this solution for the load derivative
+            ev = sysm.evaluate(P, H0, jacobian=True, H=ev["H"])
+            return P, H0, A, dict(mf, exact=ev)
+    return None
+
+
+def _boundary_envelope(sysm, P, H0, A, w, args, fac, Hc, dHc, tol, path, guess):
+    """Central film and its load derivative (along ``path``, see :func:`_derivative_wrt_load`)
+    with the outlet boundary between the nodes: (Hc, dHc) at the film's maximum over the
+    outlet boundary's position, from the solutions with the last pressurised node moved up to
+    two nodes upstream or downstream; None where that does not apply.
+
+    The Reynolds condition (p = dp/dx = 0 at the free boundary) makes the film stationary in
+    the boundary's position: h_c(w, x_c) = h_c*(w) - C (x_c - x_c*(w))^2 + ... , and the
+    discrete solution, its boundary pinned to a node x_k, sits on this curve. The Newton
+    derivative at a fixed node is d h_c/dw at x_k, which runs off the envelope's slope
+    d h_c*/dw = d h_c/dw at x_c* (envelope theorem) linearly in x_k - x_c*: the sawtooth that
+    jumps each time the boundary crosses a node. The parabola through the films with the
+    boundary at x_(k-1), x_k, x_(k+1) tells on which side of x_k the maximum lies; the cubic
+    through the four nodes around it (k-1..k+2 or k-2..k+1: the same four on both sides of a
+    switch of the pinned node, so that h_c* does not jump there; the three-point vertex
+    jumped by 8e-5 of h_c in the piezoviscous-rigid transition, where C changes by a third
+    from one node to the next) gives x_c* and h_c*, and the derivative is interpolated there
+    by the parabola through its values at the three nodes (linear interpolation between the
+    two nodes around x_c* left 4e-4-8e-4 in the load exponent against the secant of h_c*,
+    the parabola 2e-5-6e-5)."""
+    if fac.get("full") or "ev" not in fac:
+        return None
+    active = fac["active"]
+    free = fac["free"]
+    if free.size < 4:
+        return None
+    k = int(free[-1])
+    if k + 2 >= active.size or active[k - 2] or active[k - 1]:
+        return None
+
+    def moved(shift, start, derivative):
+        """The solution with the last free node at k + shift, started from ``start``."""
+        add = list(range(k + 1, k + shift + 1))
+        drop = list(range(k + shift + 1, k + 1))
+        return _fixed_set_solution(sysm, fac, start, add, drop, max(tol, VIRTUAL_TOL), derivative)
+
+    sols = {}
+    for shift in (-1, 1):
+        sols[shift] = moved(shift, (P, H0, A), True)
+        if sols[shift] is None:
+            return None
+    h = {0: Hc, -1: sysm.center(*sols[-1][:2]), 1: sysm.center(*sols[1][:2])}
+    if not h[-1] - 2.0 * Hc + h[1] < 0.0:
+        return None  # not a maximum: the differences are round-off (thin elastic films)
+    t = _vertex(h[-1], Hc, h[1])[0]
+    if abs(t) > 0.75:
+        return None
+    far = 2 if t >= 0.0 else -2
+    sol = moved(far, sols[far // 2][:3], False)
+    if sol is None:
+        return None
+    h[far] = sysm.center(sol[0], sol[1])
+    s = np.array(sorted(h))
+    c = np.polyfit(s, [h[i] for i in s], 3)
+    roots = np.roots(np.polyder(c))
+    roots = roots[np.isreal(roots)].real
+    roots = roots[np.polyval(np.polyder(c, 2), roots) < 0.0]
+    if roots.size == 0:
+        return None
+    t = float(roots[np.argmin(np.abs(roots - t))])
+    if abs(t) > 0.75:
+        return None
+    d = []
+    for shift in (-1, 1):
+        Pv, H0v, _, facv = sols[shift]
+        # from the pinned solution's derivative: only the difference enters, scaled by |t|
+        dPv, dH0v = _derivative_wrt_load(
+            sysm, Pv, H0v, w, args, facv, path=path, guess=guess, rtol=1e-6
+        )
+        d.append(sysm.center_derivative(Pv, dPv, dH0v, path))
+    return float(np.polyval(c, t)), _at_vertex(np.array([d[0], dHc, d[1]]), 1, t)
 
 
 def solve_line_contact(
@@ -886,15 +1179,12 @@ def solve_line_contact(
         constant that grows with M (one grid of ``n_nodes`` leaves h_c 0.1-0.5 % thin at
         M <= 3 and 1-4 % thin at M = 10-100); a second solve on every other node (warm
         started from this one, about a quarter of its cost) gives
-        h = (4 h_fine - h_coarse) / 3 for h_c and h_min, for their load derivatives where
-        their grid error is second order (through the piezoviscous-rigid transition; in
-        thicker films, Moes's Hertzian film above ``DERIVATIVE_BLEND_H``, the load exponents
-        come from a secant of two solves at +-``SECANT_STEP`` of the load on the fine grid's
-        physical nodes, blended in between; in thin elastic films, Moes's Hertzian film
-        below ``PAIR_SECANT_H`` (heavy load), h_c's exponent comes from the secants of the
-        fine grid and of its partner over w exp(+-``SECANT_LOG_STEP``), extrapolated in the
-        same way, since there the pair's Newton derivatives carry the pinned cavitation
-        node's sawtooth, up to +-0.01 in the exponent; in the deepest part of the transition,
+        h = (4 h_fine - h_coarse) / 3 for h_c and h_min and for their load derivatives (each
+        grid's h_c and its derivative at the sub-grid outlet boundary; in thin elastic films,
+        Moes's Hertzian film below ``PAIR_SECANT_H`` (heavy load), h_c's exponent comes from
+        the secants of the fine grid and of its partner over w exp(+-``SECANT_LOG_STEP``),
+        extrapolated in the same way, since there the pair's Newton derivatives oscillate
+        with the load, up to +-0.005 in the exponent; in the deepest part of the transition,
         Moes's Hertzian film within ``TRANSITION_H``, ``"auto"`` starts at 1025 nodes, as the
         257-node partner of 513 is not yet in the asymptotic range for the derivative), and the
         lambda ratio from that h_min. x, p, h, p_max, traction and the approach are those of
@@ -998,14 +1288,16 @@ def _solve_extrapolated(extrapolate, exponents=True, **kw):
     n_nodes, previous = kw["n_nodes"], kw["previous"]
     if not extrapolate or kw["method"] == "plain" or n_nodes < 2 * MIN_NODES - 1:
         return _solve(**kw)
-    # where the thick film's secant alone gives the exponents, the fine grid's film
-    # derivative is not used (its load tangent starts the secant's solves)
-    fine = _solve(
-        **dict(kw, _derivatives="tangent" if _a_priori_secant_weight(kw) >= 1.0 else True)
-    )
-    s = _secant_weight(fine)
+    # the sub-grid boundary (_boundary_envelope) only where the Newton pair's exponent is used
+    fine = _solve(**kw, _envelope=False)
     e = _pair_secant_weight(fine)
     st = fine._state
+    sub_grid = st.pop("sub_grid", None)
+    if e < 1.0 and sub_grid is not None:
+        env = sub_grid()
+        if env is not None:
+            st["pinned"] = (fine.h_c, fine.dh_c_dw)
+            fine = replace(fine, h_c=env[0], dh_c_dw=env[1])
     X = st["X"]
     prev_st = previous._state if previous is not None else None
     delta = None
@@ -1023,13 +1315,9 @@ def _solve_extrapolated(extrapolate, exponents=True, **kw):
     if delta is not None:
         Pc = np.maximum(fP + delta[0], 0.0)
         H0c = H0c + delta[1]
-    # the coarse grid's load derivative enters the Newton pair's exponents (not in the thick
-    # films of the fine secant, nor where the pair's secants alone give them); its load
-    # tangent starts the pair's secants
-    if s < 1.0 and e < 1.0:
-        coarse_derivatives = True
-    else:
-        coarse_derivatives = "tangent" if e > 0.0 else False
+    # the coarse grid's load derivative enters the Newton pair's exponents (not where the
+    # pair's secants alone give them); its load tangent starts the pair's secants
+    coarse_derivatives = True if e < 1.0 else "tangent"
     coarse_kw = dict(
         kw,
         n_nodes=grid[0].size,
@@ -1049,6 +1337,9 @@ def _solve_extrapolated(extrapolate, exponents=True, **kw):
         return fine
     cs = coarse._state
     st["coarse_delta"] = (cs["P"] - fP, cs["H0"] - st["H0"])
+    if "pinned" in st and "pinned" not in cs:
+        # the sub-grid boundary on the fine grid alone: the pair extrapolates the pinned values
+        fine = replace(fine, h_c=st["pinned"][0], dh_c_dw=st["pinned"][1])
 
     def rich(a, b):
         return (4.0 * a - b) / 3.0
@@ -1057,23 +1348,10 @@ def _solve_extrapolated(extrapolate, exponents=True, **kw):
     h_min = rich(fine.h_min, coarse.h_min)
     if not (h_c > 0.0 and h_min > 0.0):
         return fine
-    # the load exponents: extrapolated with the film where their grid error is second order,
-    # from a secant in thick films (the Newton derivative is that of one active set, and the
-    # discrete cavitation boundary, pinned to a node, makes it a sawtooth in the load,
-    # +-0.013 on 513 nodes; the secant of two solves at +-SECANT_STEP on the fine grid spans
-    # about one tooth), blended linearly across DERIVATIVE_BLEND_H so that n stays continuous
+    # the load exponents, extrapolated with the film
     w = fine.load_per_length
-    n_c = n_min = 0.0
-    if s < 1.0:
-        n_c = -rich(fine.dh_c_dw, coarse.dh_c_dw) * w / h_c
-        n_min = -rich(fine.dh_min_dw, coarse.dh_min_dw) * w / h_min
-    if s > 0.0:
-        sec_c, sec_min = _secant_exponents(fine, kw)
-        if sec_c is None:  # a secant solve failed: the fine grid's Newton exponents
-            sec_c = -fine.dh_c_dw * w / fine.h_c
-            sec_min = -fine.dh_min_dw * w / fine.h_min
-        n_c = (1.0 - s) * n_c + s * sec_c
-        n_min = (1.0 - s) * n_min + s * sec_min
+    n_c = -rich(fine.dh_c_dw, coarse.dh_c_dw) * w / h_c
+    n_min = -rich(fine.dh_min_dw, coarse.dh_min_dw) * w / h_min
     dh_c_dw = -n_c * h_c / w
     dh_min_dw = -n_min * h_min / w
     st["pair_weight"] = e  # the weight given to the pair's secants (the increment route's)
@@ -1111,37 +1389,49 @@ def _pair_secant_exponent(res):
     return replace(res, dh_c_dw=-n_c * res.h_c / res.load_per_length)
 
 
-def _on_physical_nodes(base, load_ratio, extrapolate, derivatives=True):
-    """``base`` solved again at the load w ``load_ratio`` on the same physical nodes, started
-    from its pressure; with ``extrapolate``, with its Richardson partner as in the default
-    solve (the load increment of :func:`oil_film_stiffness` for h_c, the fits of
-    :func:`_fixed_node_exponent`)."""
-    st = base._state
-    X = st["X"]
-    R, ep, ue, us, squeeze, lub = st["kinematics"]
-    grid = _physical_grid(X, load_ratio)
-    kw = dict(
+def _again_kw(base, load_ratio, **extra):
+    """The arguments of :func:`_solve` for ``base`` again at the load w ``load_ratio``."""
+    R, ep, ue, us, squeeze, lub = base._state["kinematics"]
+    return dict(
         load_per_length=base.load_per_length * load_ratio,
         radius=R,
         e_prime=ep,
         entrainment_velocity=ue,
         sliding_velocity=us,
         lubricant=lub,
-        n_nodes=X.size,
-        previous=None,
+        n_nodes=base._state["n"],
         squeeze=squeeze,
         roughness=None,
         reference_depth=base.reference_depth,
         tol=1e-9,
         max_iter=60,
         method="newton",
-        _grid=grid,
-        _warm=(_pressure_on(grid[0], X, st["P"]), st["H0"]),
+        **extra,
     )
+
+
+def _on_physical_nodes(base, load_ratio, extrapolate, derivatives=True):
+    """``base`` solved again at the load w ``load_ratio`` on the same physical nodes, started
+    from its pressure; with ``extrapolate``, with its Richardson partner as in the default
+    solve (the fits of :func:`_fixed_node_exponent`, the sweeps of the tests)."""
+    st = base._state
+    grid = _physical_grid(st["X"], load_ratio)
+    warm = (_pressure_on(grid[0], st["X"], st["P"]), st["H0"])
+    kw = _again_kw(base, load_ratio, previous=None, _grid=grid, _warm=warm)
     if extrapolate:
         # h_c alone is wanted: not the pair's secants
         return _solve_extrapolated(True, exponents=False, **kw)
     return _solve(**kw, _derivatives=derivatives)
+
+
+def _on_domain_path(base, load_ratio):
+    """``base`` solved again at the load w ``load_ratio`` on the grid a cold solve of that
+    load builds with ``base``'s node count (the path of h_c's load derivative,
+    ``CENTRAL_PATH`` "domain"), started from its pressure, with its Richardson partner where
+    ``base`` has one (the load increment of :func:`oil_film_stiffness` for h_c)."""
+    kw = _again_kw(base, load_ratio, previous=base, reuse_grid=False)
+    # h_c alone is wanted: not the pair's secants
+    return _solve_extrapolated(math.isfinite(base.grid_correction), exponents=False, **kw)
 
 
 def _fixed_node_exponent(base, factors, degree):
@@ -1156,21 +1446,6 @@ def _fixed_node_exponent(base, factors, degree):
         for f in factors
     ]
     return float(-np.polyfit(np.log(factors), log_h, degree)[-2])
-
-
-def _secant_weight(fine):
-    """Weight of the secant's load exponents against the Richardson pair's: 0 below
-    DERIVATIVE_BLEND_H[0] (Moes's Hertzian film), 1 above DERIVATIVE_BLEND_H[1], linear
-    between."""
-    if not math.isfinite(fine.moes_M):
-        return 0.0
-    return _blend_weight(fine.moes_M, fine.moes_L)
-
-
-def _blend_weight(M, L):
-    """The secant's weight for Moes's groups M, L (see :func:`_secant_weight`)."""
-    lo, hi = DERIVATIVE_BLEND_H
-    return min(1.0, max(0.0, (_moes_hc_hertzian(M, L) - lo) / (hi - lo)))
 
 
 def _pair_secant_weight(fine):
@@ -1194,17 +1469,7 @@ def _elastic_weight(M, L):
     return min(1.0, max(0.0, (hi - _moes_hc_hertzian(M, L)) / (hi - lo)))
 
 
-def _a_priori_secant_weight(kw):
-    """:func:`_secant_weight` from the arguments of :func:`_solve` (0 where they are not
-    valid: the solve raises)."""
-    w, R, ep = kw["load_per_length"], kw["radius"], kw["e_prime"]
-    ue = kw["entrainment_velocity"]
-    if not (w > 0.0 and R > 0.0 and ep > 0.0 and ue != 0.0 and math.isfinite(ue)):
-        return 0.0
-    return _blend_weight(*moes_groups(w, R, ep, ue, _default_lubricant(kw["lubricant"])))
-
-
-def _secant_exponents(fine, kw, factors=(1.0 + SECANT_STEP, 1.0 - SECANT_STEP)):
+def _secant_exponents(fine, kw, factors):
     """Load exponents -d ln h/d ln w of h_c and h_min from solves at w ``factors`` (up, down)
     on the physical grid of ``fine``, each started from its load tangent; (None, None) if one
     fails."""
@@ -1267,6 +1532,7 @@ def _solve(
     _grid=None,
     _warm=None,
     _derivatives=True,
+    _envelope=True,
 ):
     """One solve on one grid (``_grid``: a given grid (X, Kpi) with a warm start
     ``_warm`` = (P, H0), no spacing check: the coarse grid of the extrapolation)."""
@@ -1347,6 +1613,13 @@ def _solve(
             # a new grid for this regime: the previous pressure (Hertz-scaled) interpolated
             # onto it, rescaled to carry the load, as the starting point
             st = previous._state
+            if st.get("kinematics") == (R, ep, ue, us, squeeze, lub) and "dP_dw" in st:
+                # only the load changed: the previous solution's load tangent (in Hertz units)
+                # predicts this one, interpolated onto the new grid
+                dw = w - st["w"]
+                Pt = _pressure_on(X, st["X"], np.maximum(st["P"] + st["dP_dw"] * dw, 0.0))
+                if Pt is not None:
+                    warm_starts.append((Pt, _matched_h0(st, X, Kpi, Pt, h_est)))
             # stretched with the width of the pressure zone (rigid: ~ sqrt(2 H) half-widths)
             stretch = _zone_width(h_est) / _zone_width(st["h_est"])
             P0 = _pressure_on(X, st["X"], st["P"], stretch)
@@ -1432,10 +1705,12 @@ def _solve(
     H = sysm.film(P, H0)
     load_res = abs(dx * np.sum(P) - 0.5 * math.pi) / (0.5 * math.pi)
     scale_h = b**2 / R
-    Hc = _interp_center(X, H)
+    Hc = sysm.center(P, H0)
     Hmin, imin, tmin = _hmin(X, H)
 
     # derivatives with respect to the load from the converged Newton system
+    pinned = sub_grid_later = None
+    h_c = Hc * scale_h
     if fac is not None and _derivatives:
         args = (R, ep, ue, us, lub, squeeze)
         # two paths: nodes fixed in Hertz units (the tangent that predicts the next solve on
@@ -1445,17 +1720,41 @@ def _solve(
         # vertex, the outlet constriction, stays nearly fixed in Hertz units and sweeps
         # across physical nodes, so its derivative is taken on the Hertz path (at M 2.8 the
         # physical path leaves its exponent 6 % low, the Hertz path 1.5 % high, against
-        # fixed-node fits). "tangent": the Hertz path alone (thick films, where the secant
-        # gives the exponents)
+        # fixed-node fits). "tangent": the Hertz path alone (the coarse partner where the
+        # pair's secants give the exponent)
         dP, dH0 = _derivative_wrt_load(sysm, P, H0, w, args, fac)
-        dH = _film_derivative(sysm, P, dP, dH0, w, False)
-        dH_c = dH
+        dH = _film_derivative(sysm, P, dP, dH0, w)
         if _derivatives != "tangent":
-            dPs, dH0s = _derivative_wrt_load(sysm, P, H0, w, args, fac, physical=True)
-            dH_c = _film_derivative(sysm, P, dPs, dH0s, w, True)
+            if CENTRAL_PATH == "domain":
+                path = _domain_path(w, R, ep, ue, lub, squeeze_only)
+            else:
+                path = _physical_path(w)
+            dPs, dH0s = _derivative_wrt_load(sysm, P, H0, w, args, fac, path=path)
+            dHc = sysm.center_derivative(P, dPs, dH0s, path)
+        else:
+            dHc = sysm.center_derivative(P, dP, dH0)
         db2R_dw = scale_h / w  # b^2/R is proportional to w
-        dHc = float(np.interp(0.0, X, dH_c))
         dh_c_dw = scale_h * dHc + Hc * db2R_dw
+        if _derivatives != "tangent" and BOUNDARY_ENVELOPE:
+
+            def sub_grid():
+                """(h_c, dh_c/dw) with the outlet boundary between the nodes, or None."""
+                A = sysm.evaluate(P, H0)["A"]
+                env = _boundary_envelope(
+                    sysm, P, H0, A, w, args, fac, Hc, dHc, tol, path, (dPs, dH0s)
+                )
+                return (
+                    None if env is None else (env[0] * scale_h, scale_h * env[1] + env[0] * db2R_dw)
+                )
+
+            if _envelope:
+                env = sub_grid()
+                if env is not None:
+                    # the pinned boundary's values, for a Richardson partner without them
+                    pinned = (Hc * scale_h, dh_c_dw)
+                    h_c, dh_c_dw = env
+            else:
+                sub_grid_later = sub_grid
         dh_min_dw = scale_h * _at_vertex(dH, imin, tmin) + Hmin * db2R_dw
         # total approach delta = -h0(d) = -(b^2/R)(H0 + 0.5 ln(b/d)); d(ln b)/dw = 1/(2w)
         h0d = H0 + 0.5 * math.log(b / d_ref)
@@ -1495,11 +1794,15 @@ def _solve(
     }
     if fac is not None and _derivatives:
         state["dP_dw"], state["dH0_dw"] = dP, dH0
+    if pinned is not None:
+        state["pinned"] = pinned
+    if sub_grid_later is not None:
+        state["sub_grid"] = sub_grid_later
     return EHLResult(
         x=x,
         p=p,
         h=h,
-        h_c=Hc * scale_h,
+        h_c=h_c,
         h_min=Hmin * scale_h,
         p_max=float(np.max(p)),
         traction_per_length=tr,

@@ -14,20 +14,19 @@ K_oil ("central") is then huge or negative, K_oil ("minimum") stays positive. Su
 reported as computed, never clipped.
 
 The derivative comes from the solver (``route="newton"``: the implicit function theorem on
-the converged Newton system, Richardson extrapolated; in thick films, Moes's H above about
-2.5, a secant of two solves at +-10 % of the load; in thin elastic films at heavy load,
-Moes's Hertzian film below 0.1, h_c's from the secants of both grids of the Richardson pair
-over w exp(+-0.15); see ``solve_line_contact``) or from two solves at w (1 +- eps)
-(``route="increment"``). The increments follow the Newton route's path: for h_c on the base
-solution's nodes fixed in space (with its Richardson partner, except in the thick films of
-the secant; in the thin films of the pair's secants the two grids' load exponents from the
-same two solves are extrapolated, as there), for h_min and the approach on its grid in Hertz
-units (``solve_line_contact`` says why). They agree within 0.1 % in elastic films (tests).
-In thick films and in the thin films of heavy load a small increment measures the local slope
-of the discrete film, which carries the sawtooth of the pinned cavitation node: at eps = 1e-3
-it can be a few % off the solver's value (3-5 % at M 40-43, p_H 1.5 GPa); an increment that
-spans the sawtooth, eps = 0.1 (thick films: the secant's construction) or 0.15 (thin films),
-agrees within 1 % (tests).
+the converged Newton system at the outlet boundary's sub-grid position, Richardson
+extrapolated; in thin elastic films at heavy load, Moes's Hertzian film below 0.1, h_c's from
+the secants of both grids of the Richardson pair over w exp(+-0.15); see
+``solve_line_contact``) or from two solves at w (1 +- eps) (``route="increment"``). The
+increments follow the Newton route's path: for h_c on the grids of cold solves with the
+base's node count, with their Richardson partners (in the thin films of the pair's secants the
+two grids' load exponents from the same two solves are extrapolated, as there), for h_min and
+the approach on its grid in Hertz units (``solve_line_contact`` says why). They agree within
+0.1 % in elastic and thick films (tests; 0.002-0.01 % at eps = 1e-3 in thick films). In the
+thin films of heavy load a small increment measures the local slope of the discrete film,
+which oscillates with the load: at eps = 1e-3 it can be a few % off the solver's value (3-5 %
+at M 40-43, p_H 1.5 GPa); an increment that spans the oscillation, eps = 0.15, agrees within
+1 % (tests).
 """
 
 from __future__ import annotations
@@ -35,7 +34,7 @@ from __future__ import annotations
 import math
 
 from vtlib import _validate as V
-from vtlib.ehl.solver import _on_physical_nodes, _secant_weight, solve_line_contact
+from vtlib.ehl.solver import _on_domain_path, solve_line_contact
 
 DEFINITIONS = ("central", "minimum", "approach")
 
@@ -86,12 +85,12 @@ def oil_film_stiffness(
     w = V.positive("load_per_length", load_per_length, "N/m")
     base = result or solve_line_contact(w, *args, n_nodes=n_nodes, **solver_kw)
     if definition == "central":
-        # on the base's nodes fixed in space, the path of the Newton route's dh_c/dw, and with
-        # its Richardson partner where the Newton route extrapolates (not in the thick films
-        # of the secant, which is taken on the fine grid)
-        pair = math.isfinite(base.grid_correction) and _secant_weight(base) < 1.0
-        rp = _on_physical_nodes(base, 1 + eps, extrapolate=pair)
-        rm = _on_physical_nodes(base, 1 - eps, extrapolate=pair)
+        # on the grids of cold solves with the base's node count, the path of the Newton
+        # route's dh_c/dw, and with their Richardson partners where the Newton route
+        # extrapolates
+        pair = math.isfinite(base.grid_correction)
+        rp = _on_domain_path(base, 1 + eps)
+        rm = _on_domain_path(base, 1 - eps)
     else:
         # on the base's grid in Hertz units, the path of dh_min/dw and of the approach
         n = base._state["n"]
