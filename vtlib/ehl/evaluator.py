@@ -102,8 +102,8 @@ simulated cycles worst 3.5-7.3 %.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: 93-95 CPU seconds of solves in three builds on this machine when it
-was idle (107 of the 117 lines of 29 cells, the others beyond U_SLIDE_MAX), 47-48 s wall on
+it runs on two processes: 93-96 CPU seconds of solves in four builds on this machine when it
+was idle (107 of the 117 lines of 29 cells, the others beyond U_SLIDE_MAX), 47-49 s wall on
 two cores, under the minute aimed at (``benchmarks/ehl_build.py``). The sub-grid boundary
 costs about 40 % more per solve; the FFT film kernel (from 513 nodes) and the warm start of
 each cell from the previous cell's load tangent pay for it. When the machine is busy a build
@@ -1039,8 +1039,9 @@ def error_statement(err):
         f"{err['dh_c_dw vs difference of own h_c, max abs error in n']:.1g} in n). Random "
         "points rarely land where n varies fastest: benchmarks/ehl_evaluator_midcells.py "
         "measures the evaluator between the nodes of each axis (for the default oil's table "
-        "K_oil is up to 13 % off between the M nodes in the piezoviscous-rigid transition at "
-        "U of 9e-12 and above, and up to 5.8 % between the SRR nodes; h_c is within 0.73 %)."
+        "K_oil is up to 8.0 % off between the U nodes and 5.6 % between the M nodes in the "
+        "piezoviscous-rigid transition at U of 2.3e-11 and above, and up to 6.3 % between the "
+        "SRR nodes; h_c is within 0.75 %)."
     )
 
 
