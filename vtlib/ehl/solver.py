@@ -55,6 +55,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numba
 import numpy as np
@@ -339,14 +340,26 @@ class _System:
         c2 = np.full(self.n - 2, 0.5 / self.dx)
         c0[0], c1[0], c2[0] = 1.0 / self.dx, -1.0 / self.dx, 0.0
         self.upwind = (c0, c1, c2)
-        # the central film, H at X = 0, by cubic interpolation of the nodal film: X = 0 is
-        # rarely a node, and linear interpolation leaves up to H'' dX^2/8 (1e-4 of h_c in the
-        # piezoviscous-rigid transition on 513 nodes), an error that changes with the grid's
-        # offset from X = 0 and so with the load (the film formula itself at X = 0 is worse:
-        # off the cell centres piecewise constant pressure is first order)
-        idx, wts = self.center_weights = _center_weights(X)
-        self.center_row = wts @ Kpi[idx]
-        self.center_x2 = float(wts @ self.x2[idx])
+
+    # the central film, H at X = 0, by cubic interpolation of the nodal film: X = 0 is rarely a
+    # node, and linear interpolation leaves up to H'' dX^2/8 (1e-4 of h_c in the
+    # piezoviscous-rigid transition on 513 nodes), an error that changes with the grid's offset
+    # from X = 0 and so with the load (the film formula itself at X = 0 is worse: off the cell
+    # centres piecewise constant pressure is first order). Built on first use: the systems of
+    # the load derivative's residual differences never need it
+    @cached_property
+    def center_weights(self):
+        return _center_weights(self.X)
+
+    @cached_property
+    def center_row(self):
+        idx, wts = self.center_weights
+        return wts @ self.Kpi[idx]
+
+    @cached_property
+    def center_x2(self):
+        idx, wts = self.center_weights
+        return float(wts @ self.x2[idx])
 
     def kernel(self, v):
         """Kpi @ v (v over the interior nodes): by FFT (circulant embedding of the symmetric
