@@ -122,14 +122,19 @@ def main():
             strict=True,
         )
     ]
+    # the median of five runs of 20000 calls: one run alone moved by 20 % with the machine
     n_calls = 20000
-    t = time.perf_counter()
-    for i in range(n_calls):
-        ev.evaluate(*pts[i % 50])
-    per = (time.perf_counter() - t) / n_calls
+    runs = []
+    for _ in range(5):
+        t = time.perf_counter()
+        for i in range(n_calls):
+            ev.evaluate(*pts[i % 50])
+        runs.append((time.perf_counter() - t) / n_calls)
+    per = float(np.median(runs))
     err = measure_error(ev, n_points=20, seed=11)
     print(
-        f"  evaluator: {per * 1e6:.1f} us per call; against {err['points']} direct solves at "
+        f"  evaluator: {per * 1e6:.1f} us per call (median of five runs of {n_calls}; fastest "
+        f"{min(runs) * 1e6:.1f} us); against {err['points']} direct solves at "
         f"random points (seed {err['seed']}): h_c worst {err['h_c max'] * 100:.2f} % (median "
         f"{err['h_c median'] * 100:.2f} %, worst at {err['h_c worst at']}); K_oil worst "
         f"{err['K_oil max (|n| >= 0.1)'] * 100:.2f} % (median "

@@ -20,7 +20,6 @@ import os
 # one BLAS thread per process (see benchmarks/ehl.py); must be set before numpy loads
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import math  # noqa: E402
 import time  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -64,10 +63,15 @@ def _whole_array_block(G, bm1, b0, bp1, bm2, dl, lo, up, lo2, a, b, out):
 def _lines_cpu(lub):
     Ms = E.m_nodes({"M": list(E.M_RANGE), "M refine": list(E.M_REFINE)})
     Us = E.axis_nodes({"U": list(E.U_RANGE), "U refine": list(E.U_REFINE)}, "U")
-    Ss = np.expm1(np.linspace(0.0, math.log1p(E.SRR_RANGE[1]), E.SRR_RANGE[2]))
+    ax = {
+        "SRR": list(E.SRR_RANGE),
+        "sliding number U SRR max": E.U_SLIDE_MAX,
+        "SRR cluster": E.SRR_CLUSTER,
+    }
     cpu = 0.0
     for j, k in LINES:
-        cpu += E._build_line((Ms, Us[j], Ss[k], lub, E_PRIME, "auto", np.ones(Ms.size, bool)))[3]
+        srr = E.srr_nodes(Us[j], ax)[k]
+        cpu += E._build_line((Ms, Us[j], srr, lub, E_PRIME, "auto", np.ones(Ms.size, bool)))[3]
     return cpu
 
 
@@ -81,7 +85,7 @@ def main():
     wall = time.perf_counter() - t
     print(
         f"  whole build: {wall:.1f} s wall on 2 processes, {header['build_cpu_seconds']:.1f} CPU s "
-        f"of solves ({header['lines solved (U, SRR)'].split(';')[0]} lines); cells per grid "
+        f"of solves ({header['lines (U, SRR)']} lines); cells per grid "
         f"{header['cells per grid size (nodes: cells)']}"
     )
     committed = np.load(E.data_path(E.TABLE_FILE), allow_pickle=False)["table"]

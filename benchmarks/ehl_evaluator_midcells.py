@@ -5,13 +5,15 @@ minutes on two processes). Random points rarely land where a field has a narrow 
 this audit places them where the interpolation is least accurate along one axis, the other
 two on table nodes:
 
-1. at the log-midpoints of every SRR cell (M every fourth node of the table's 29, the nine
-   coarse U nodes);
-2. at the log-midpoints of every M cell (the nine coarse U nodes, three SRR nodes);
-3. at the log-midpoints of every U cell (M every fourth node, three SRR nodes);
+1. at the midpoints of every SRR cell in the table's SRR coordinate (M every fourth node of
+   the table's, the nine coarse U nodes);
+2. at the log-midpoints of every M cell (the nine coarse U nodes, SRR nodes 0, 3 and 6 of
+   each U line);
+3. at the log-midpoints of every U cell (M every fourth node, SRR nodes 0, 3 and 6 of the
+   SRR coordinate);
 
-all inside the table's domain (Hertz pressure up to the cap, the sliding number U SRR up to
-its bound). Each point is a cold direct solve with the solver's defaults, compared with the
+all inside the table's domain (Hertz pressure up to the cap, SRR up to the axis top at each
+U). Each point is a cold direct solve with the solver's defaults, compared with the
 evaluator at the same M, U, SRR. It prints, for h_c and for K_oil (where |n| >= 0.1; K_oil's
 relative error is that of the load exponent n), the median and worst relative error, the
 share of points above 1 %, the worst error per cell and the five worst points.
@@ -34,7 +36,8 @@ from vtlib.ehl.evaluator import (  # noqa: E402
     _hertz_pressure,
     _solve_point,
     axis_nodes,
-    film_evaluator,  # noqa: E402
+    film_evaluator,
+    srr_nodes,
 )
 from vtlib.ehl.solver import EHLConvergenceError  # noqa: E402
 
@@ -49,9 +52,19 @@ def midpoints(ln_nodes):
     return np.exp(0.5 * (ln_nodes[1:] + ln_nodes[:-1]))
 
 
-def srr_midpoints():
-    edges = np.linspace(0.0, math.log1p(AX["SRR"][1]), AX["SRR"][2])
-    return np.expm1(0.5 * (edges[1:] + edges[:-1]))
+def srr_midpoints(U):
+    """The SRR at the midpoints of the SRR cells of the table line at speed number ``U`` (in
+    the coordinate ln(1 + k SRR / S_top(U)) of :func:`vtlib.ehl.evaluator.srr_nodes`)."""
+    k = AX["SRR cluster"]
+    edges = np.linspace(0.0, math.log1p(k), AX["SRR"][2])
+    return np.expm1(0.5 * (edges[1:] + edges[:-1])) * EV.srr_top(U) / k
+
+
+def srr_cell(U, srr):
+    """The index of the SRR cell that holds ``srr`` on the table line at ``U``."""
+    k = AX["SRR cluster"]
+    t = math.log1p(k * srr / EV.srr_top(U)) / math.log1p(k) * (AX["SRR"][2] - 1)
+    return min(int(t), AX["SRR"][2] - 2)
 
 
 def solve_points(points):
@@ -59,7 +72,7 @@ def solve_points(points):
     point whose solve does not converge is left out."""
     rows = []
     for M, U, srr in points:
-        if _hertz_pressure(M, U, E_PRIME) > P_CAP or U * srr > EV.u_slide_max:
+        if _hertz_pressure(M, U, E_PRIME) > P_CAP or srr > EV.srr_top(U):
             continue
         try:
             r, (w, _, _, _) = _solve_point(M, U, srr, LUB, E_PRIME)
@@ -84,7 +97,8 @@ def evaluate(M, U, srr):
 def audit(name, lines, pool, axis, mids):
     """Solve ``lines`` (lists of (M, U, SRR) points, one task each, along the axis numbered
     ``axis``: 0 M, 1 U, 2 SRR) and print the evaluator's errors, with the worst per cell
-    (``mids``: the cells' midpoints on that axis)."""
+    (``mids``: the cells' midpoints on that axis; for SRR, whose nodes vary with U, the cell
+    index)."""
     t0 = time.perf_counter()
     rows = sum(pool.map(solve_points, lines), [])
     e_h, e_k, worst, cells = [], [], [], {}
@@ -94,7 +108,10 @@ def audit(name, lines, pool, axis, mids):
         if abs(n) >= 0.1:
             e = abs(n / ne - 1.0)
             e_k.append(e)
-            c = float(mids[int(np.argmin(np.abs(np.log(mids / (M, U, srr)[axis]))))])
+            if axis == 2:
+                c = srr_cell(U, srr)
+            else:
+                c = float(mids[int(np.argmin(np.abs(np.log(mids / (M, U, srr)[axis]))))])
             cells[c] = max(cells.get(c, 0.0), e)
             worst.append((e, M, U, srr, n, ne))
     e_h, e_k = np.array(e_h), np.array(e_k)
@@ -107,7 +124,8 @@ def audit(name, lines, pool, axis, mids):
         f"  K_oil ({e_k.size} points with |n| >= 0.1): median {100 * np.median(e_k):.2f} %, "
         f"worst {100 * e_k.max():.2f} %, above 1 %: {100 * np.mean(e_k > 0.01):.0f} % of them"
     )
-    print(f"  K_oil worst per cell, by the cell's midpoint {('M', 'U', 'SRR')[axis]}:")
+    by = ("the cell's midpoint M", "the cell's midpoint U", "the SRR cell's index")[axis]
+    print(f"  K_oil worst per cell, by {by}:")
     items = sorted(cells.items())
     for i in range(0, len(items), 6):
         print("    " + ", ".join(f"{c:.3g}: {100 * v:.2f} %" for c, v in items[i : i + 6]))
@@ -124,30 +142,27 @@ def main():
     u_all = axis_nodes(AX, "U")
     ms = m_all[2::4]
     us = axis_nodes({"U": AX["U"]}, "U")
-    s_nodes = np.expm1(np.linspace(0.0, math.log1p(AX["SRR"][1]), AX["SRR"][2]))
-    s_few = s_nodes[[0, 3, 6]]
+    few = [0, 3, 6]
     m_mid = midpoints(np.log(m_all))
     u_mid = midpoints(np.log(u_all))
-    s_mid = srr_midpoints()
-    few = ", ".join(f"{s:.3g}" for s in s_few)
     with ProcessPoolExecutor(max_workers=2) as pool:
         audit(
-            "1. between the SRR nodes (M every fourth node, the 9 coarse U nodes)",
-            [[(M, U, s) for s in s_mid] for M in ms for U in us],
+            f"1. between the SRR nodes (M every fourth node, the {us.size} coarse U nodes)",
+            [[(M, U, s) for s in srr_midpoints(U)] for M in ms for U in us],
             pool,
             2,
-            s_mid,
+            None,
         )
         audit(
-            f"2. between the M nodes (the 9 coarse U nodes; SRR {few})",
-            [[(M, U, s) for M in m_mid] for U in us for s in s_few],
+            f"2. between the M nodes (the {us.size} coarse U nodes; SRR nodes 0, 3, 6)",
+            [[(M, U, s) for M in m_mid] for U in us for s in srr_nodes(U, AX)[few]],
             pool,
             0,
             m_mid,
         )
         audit(
-            f"3. between the U nodes (M every fourth node; SRR {few})",
-            [[(M, U, s) for U in u_mid] for M in ms for s in s_few],
+            "3. between the U nodes (M every fourth node; SRR nodes 0, 3, 6)",
+            [[(M, U, srr_nodes(U, AX)[k]) for U in u_mid] for M in ms for k in few],
             pool,
             1,
             u_mid,

@@ -11,10 +11,10 @@ are counted. It prints:
    K_oil 0.22 % off at the median and 1.75 % at worst);
 2. the evaluator against the cold solves (median and worst);
 3. at the N angles where the evaluator is furthest from the cold solve, the same comparison
-   with the point moved to the nearest table node along each axis in turn (ln M, ln U,
-   ln(1 + SRR)): the error that is left with one coordinate on a node shows how much the
-   interpolation along the others contributes. Each row is a fresh direct solve at the moved
-   point, so it compares like with like.
+   with the point moved to the nearest table node along each axis in turn (ln M, ln U, and
+   the SRR coordinate of the table line at the point's U): the error that is left with one
+   coordinate on a node shows how much the interpolation along the others contributes. Each
+   row is a fresh direct solve at the moved point, so it compares like with like.
 """
 
 import os
@@ -32,7 +32,7 @@ from vtlib import cam  # noqa: E402
 from vtlib._paths import data_path  # noqa: E402
 from vtlib.ehl import load_lubricant, solve_line_contact  # noqa: E402
 from vtlib.ehl.cycle import cycle  # noqa: E402
-from vtlib.ehl.evaluator import _solve_point, axis_nodes, film_evaluator  # noqa: E402
+from vtlib.ehl.evaluator import _solve_point, axis_nodes, film_evaluator, srr_nodes  # noqa: E402
 
 E_PRIME = 206e9 / (1 - 0.3**2)
 LUB = load_lubricant()
@@ -94,16 +94,17 @@ def main(n_angles=6):
         f"{np.median(np.abs(err)) * 100:.2f} %, worst {np.max(np.abs(err)) * 100:.2f} %"
     )
     ax = ev.header["axes"]
-    nodes = {
-        "M": np.log(axis_nodes(ax, "M")),
-        "U": np.log(axis_nodes(ax, "U")),
-        "SRR": np.linspace(0.0, math.log1p(ax["SRR"][1]), ax["SRR"][2]),
-    }
+    nodes = {"M": np.log(axis_nodes(ax, "M")), "U": np.log(axis_nodes(ax, "U"))}
 
     def snap(key, v):
-        x = math.log1p(v) if key == "SRR" else math.log(v)
-        y = nodes[key][int(np.argmin(np.abs(nodes[key] - x)))]
-        return math.expm1(y) if key == "SRR" else math.exp(y)
+        y = nodes[key][int(np.argmin(np.abs(nodes[key] - math.log(v))))]
+        return math.exp(y)
+
+    def snap_srr(U, v):
+        s = srr_nodes(U, ax)
+        t = np.log1p(ax["SRR cluster"] * s / s[-1])
+        x = math.log1p(ax["SRR cluster"] * v / s[-1])
+        return float(s[int(np.argmin(np.abs(t - x)))])
 
     print(f"3. K_oil error of the evaluator [%] at the {n_angles} worst angles, with coordinates")
     print("   moved to the nearest table node (a fresh direct solve at each moved point)")
@@ -123,7 +124,7 @@ def main(n_angles=6):
             (M, U, srr),
             (snap("M", M), U, srr),
             (M, snap("U", U), srr),
-            (M, U, snap("SRR", srr)),
+            (M, U, snap_srr(U, srr)),
             (snap("M", M), snap("U", U), srr),
         ):
             nd, ne = _pair(ev, m_, u_, s_)

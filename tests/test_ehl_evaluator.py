@@ -8,7 +8,7 @@ import pytest
 from vtlib import cam, ehl
 from vtlib._paths import data_path
 from vtlib.ehl.cycle import cycle
-from vtlib.ehl.evaluator import film_evaluator
+from vtlib.ehl.evaluator import _solve_point, film_evaluator
 
 E_PRIME = 206e9 / (1 - 0.3**2)
 
@@ -22,9 +22,10 @@ def test_evaluator_matches_direct_solves_at_random_points(ev):
     # random flank-like points (fixed seed) inside the table and inside what the default case
     # reaches (p_H below 1 GPa, SRR up to 3), against the solver's defaults (the table's own
     # cells): h_c within 1 % (the target); the load exponent n = -d ln h_c/d ln w
-    # within 0.008 (0.005 measured; K_oil = w L/(n h_c) within 1.3 % at the four points with
-    # n of 0.6-0.96; its relative error is unbounded where n crosses zero, as at the first,
-    # in the piezoviscous-rigid regime; see the module docstring)
+    # within 0.004 (0.0023 measured, 0.005 with the former SRR axis; K_oil = w L/(n h_c)
+    # within 0.4 % at the four points with n of 0.6-0.96; its relative error is unbounded
+    # where n crosses zero, as at the first, in the piezoviscous-rigid regime; see the module
+    # docstring)
     rng = np.random.default_rng(5)
     lub = ev.lubricant
     for _ in range(5):
@@ -37,7 +38,7 @@ def test_evaluator_matches_direct_solves_at_random_points(ev):
         s = ev.evaluate(w, R, u, us)
         assert s.flag == ""
         assert s.h_c == pytest.approx(r.h_c, rel=0.01)
-        assert abs(s.dh_c_dw * w / s.h_c - r.dh_c_dw * w / r.h_c) < 0.008
+        assert abs(s.dh_c_dw * w / s.h_c - r.dh_c_dw * w / r.h_c) < 0.004
 
 
 def test_evaluator_strong_eyring_thinning_within_one_percent(ev):
@@ -233,54 +234,70 @@ def test_u_refine_cells_outside_the_m_band_are_filled_along_u():
     assert sum(_catmull_rom(0.3)[0]) == pytest.approx(1.0)
 
 
-def test_lines_beyond_the_sliding_bound_are_continued_along_srr():
-    from vtlib.ehl.evaluator import _fill_along_srr, build_table
+def test_srr_axis_top_contains_the_box_and_follows_the_sliding_bound():
+    from vtlib.ehl.evaluator import build_table, srr_nodes, srr_top
 
-    # a field quadratic in the SRR index: the trailing holes take its own values
-    k = np.arange(6.0)
-    t = np.empty((2, 3, 2, 6))
-    t[...] = (0.5 * k * k - 2.0 * k + 3.0)[None, None, None, :]
-    want = t.copy()
-    t[:, :, 0, 4:] = np.nan
-    t[:, :, 1, 3:] = np.nan
-    _fill_along_srr(t)
-    assert np.allclose(t, want, atol=1e-12)
-    # a small build: on each U line the SRR nodes are solved up to the second one past the
-    # node at which U SRR reaches the bound (nodes 0, 2.77, 13.2, 52.4, 200; U 1e-12,
-    # 3.2e-12, 1e-11 and a bound of 3e-11: 5 + 4 + 4 lines of the 15), the others
-    # continued, none left NaN
+    ax = {"SRR": [0.0, 200.0, 9], "sliding number U SRR max": 4e-10, "SRR cluster": 80.0}
+    U = np.geomspace(1e-15, 1e-8, 300)
+    top = np.array([srr_top(u, ax) for u in U])
+    # it contains the box SRR <= 200, U SRR <= 4e-10, touching it where the two bounds meet
+    assert np.all(top >= np.minimum(200.0, 4e-10 / U) * (1 - 1e-12))
+    assert srr_top(2e-12, ax) == pytest.approx(200.0, rel=1e-12)
+    # and tends to sqrt(2) times each bound away from there, smoothly
+    assert srr_top(1e-17, ax) == pytest.approx(200.0 * math.sqrt(2.0), rel=1e-6)
+    assert srr_top(1e-7, ax) * 1e-7 == pytest.approx(4e-10 * math.sqrt(2.0), rel=1e-6)
+    assert np.all(np.diff(np.log(top)) < 0.0)
+    # the nodes of a line: 0 to the top, uniform in ln(1 + k SRR / top)
+    s = srr_nodes(2.7e-11, ax)
+    t = np.log1p(80.0 * s / srr_top(2.7e-11, ax))
+    assert s[0] == 0.0 and s[-1] == pytest.approx(srr_top(2.7e-11, ax), rel=1e-12)
+    assert np.allclose(np.diff(t), math.log(81.0) / 8)
+    # at high U the first nodes resolve the load exponent's bump along SRR (0.5 to 3)
+    assert s[1] < 0.2 and np.sum(s < 3.0) >= 4
+    assert srr_top(1e-12, {"SRR": [0.0, 200.0, 9], "sliding number U SRR max": None}) == 200.0
+    # a small build solves each line on its own SRR nodes: a cell is the direct solve there
     small = dict(
         m_range=(1.0, 4.0, 2),
         m_refine=None,
-        u_range=(1e-12, 1e-11, 3),
+        u_range=(1e-12, 1e-11, 2),
         u_refine=None,
         u_refine_m_band=None,
-        srr_range=(0.0, 200.0, 5),
+        srr_range=(0.0, 200.0, 3),
+        u_slide_max=4e-10,
+        srr_cluster=80.0,
         workers=1,
     )
-    table, header = build_table(ehl.load_lubricant(), E_PRIME, u_slide_max=3e-11, **small)
-    assert header["lines solved (U, SRR)"].startswith("13 of 15")
-    # the solved lines are those of the unbounded build, cell for cell
-    full, _ = build_table(ehl.load_lubricant(), E_PRIME, u_slide_max=None, **small)
-    solved = np.ones(table.shape[2:], bool)
-    solved[1, 4] = solved[2, 4] = False
-    assert np.array_equal(table[:, :, solved], full[:, :, solved])
-    assert header["axes"]["sliding number U SRR max"] == 3e-11
+    lub = ehl.load_lubricant()
+    table, header = build_table(lub, E_PRIME, **small)
+    hax = header["axes"]
+    assert hax["SRR cluster"] == 80.0 and hax["sliding number U SRR max"] == 4e-10
     assert np.all(np.isfinite(table))
-    for j in (1, 2):  # U 3.2e-12 and 1e-11: node 4 continues nodes 1-3
-        line = table[:, :, j, :]
-        assert np.allclose(line[..., 4], 3 * line[..., 3] - 3 * line[..., 2] + line[..., 1])
-    with pytest.raises(ValueError, match="u_slide_max"):
-        build_table(ehl.load_lubricant(), E_PRIME, u_slide_max=-1.0)
+    for j, u in enumerate((1e-12, 1e-11)):
+        srr = srr_nodes(u, hax)[1]
+        r, (w, _, _, _) = _solve_point(4.0, u, srr, lub, E_PRIME)
+        assert table[1, 1, j, 1] == pytest.approx(-r.dh_c_dw * w / r.h_c, abs=1e-6)
+    for kw, name in (({"u_slide_max": -1.0}, "u_slide_max"), ({"srr_cluster": 0.0}, "srr")):
+        with pytest.raises(ValueError, match=name):
+            build_table(lub, E_PRIME, **kw)
 
 
-def test_evaluator_clamps_srr_at_the_sliding_bound(ev):
-    # beyond U SRR = u_slide_max (sliding speeds no cam reaches) SRR is held at the bound and
-    # the state flagged; inside, nothing is flagged
+def test_evaluator_refuses_a_table_of_the_former_srr_axis(ev):
+    from vtlib.ehl.evaluator import FilmEvaluator
+
+    header = dict(ev.header, axes=dict(ev.header["axes"]))
+    del header["axes"]["SRR cluster"]
+    with pytest.raises(ValueError, match="rebuild"):
+        FilmEvaluator(ev.table, header)
+
+
+def test_evaluator_clamps_srr_at_the_axis_top(ev):
+    # beyond the top of the SRR axis at this U (sliding speeds no cam reaches) SRR is held at
+    # the top and the state flagged; inside, nothing is flagged
     lub, ep = ev.lubricant, ev.e_prime
     R, u = 0.01, 5.0
     U = lub.eta0 * u / (ep * R)
-    us_bound = ev.u_slide_max / U * u
+    us_bound = ev.srr_top(U) * u
+    assert U * ev.srr_top(U) >= 4e-10  # the sliding number the table covers, at least
     w = 2e5
     inside = ev.evaluate(w, R, u, 0.9 * us_bound)
     at = ev.evaluate(w, R, u, us_bound * (1.0 - 1e-12))

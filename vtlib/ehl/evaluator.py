@@ -4,14 +4,18 @@ For one oil (eta0, alpha, Roelands/Barus, density model, tau0) and one reduced m
 the line-contact solution depends on three dimensionless numbers: Moes's load number
 M = W' U_sum^(-1/2), the speed number U = eta0 |u_e|/(E' R) (mean speed) and the
 slide-to-roll ratio SRR = |u_s|/|u_e| (the Eyring parameter eta0 u_s R/(tau0 b^2) follows
-from them and the oil). The table holds, on a grid of (ln M, ln U, ln(1 + SRR)) that is
-uniform in ln(1 + SRR) and piecewise uniform in ln M and ln U: the M cells over the
-piezoviscous-rigid transition (M 0.56-5.6, ``M_REFINE``) are divided into four (there the load
-exponent runs from about 0.6 through negative values and back to the elastic 0.1-0.2 within
-one coarse cell), and the U cells above U 1.3e-12 (``U_REFINE``) into two (there the dip of
-the load exponent deepens with U and is sharp along ln U too). The lines of the added U nodes
-are solved over M 0.18-18 (``U_REFINE_M_BAND``); outside it their cells are the Catmull-Rom
-interpolant of the coarse U nodes:
+from them and the oil). The table holds, on a grid piecewise uniform in ln M and ln U: the M
+cells over the piezoviscous-rigid transition and the first elastic cells (M 0.56-10,
+``M_REFINE``) are divided into four (there the load exponent runs from about 0.6 through
+negative values and back to the elastic 0.1-0.2 within one coarse cell), and the U cells above
+U 1.3e-12 (``U_REFINE``) into two (there the dip of the load exponent deepens with U and is
+sharp along ln U too). The lines of the added U nodes are solved over M 0.18-18
+(``U_REFINE_M_BAND``); outside it their cells are the Catmull-Rom interpolant of the coarse U
+nodes. Along SRR each U line has its own nodes, from 0 to the axis top S_top(U) (``srr_top``:
+200 sqrt(2) at low U, the sliding number U SRR 4e-10 sqrt(2) at high U, containing the box
+SRR <= 200, U SRR <= 4e-10), uniform in ln(1 + 80 SRR/S_top(U)) (``SRR_CLUSTER``): at high U
+an axis of the sliding number, fine near zero, where the Eyring thinning sets in and the load
+exponent has a bump within SRR 0-3. The fields:
 
 - g = ln(h_c / h_c,Moes) (Moes's formula with this oil's L divides out most of the variation),
 - n = -d ln h_c / d ln w from the converged Newton system (the nodal slopes along ln M),
@@ -22,11 +26,11 @@ dg/d ln M = -n - d ln H_Moes/d ln M from the stored n and the nodal curvatures f
 three-point differences of those slopes (C2 along M; over the 2000 r/min cycle this halves the
 cubic Hermite's K_oil error where n dips fastest), by cubic Hermite along ln U with
 three-point (non-uniform central) slopes, Catmull-Rom where the spacing is uniform, and
-Catmull-Rom along ln(1 + SRR) (C1; the U faces and the high SRR face are padded by one
+Catmull-Rom along the SRR coordinate (C1; the U faces and the high SRR face are padded by one
 quadratically extrapolated layer, so edge cells use second-order one-sided slopes; at SRR = 0
 the layer mirrors the first SRR node above, so the slope along SRR is zero there, as the
 film's is: it depends on u_s through |u_s|, smoothly); the other fields trilinearly. Above
-the refined M segment (M 5.6-100, the elastic regime, four wide cells) the nodal g are first
+the refined M segment (M 10-100, the elastic regime, four wide cells) the nodal g are first
 fitted to the integrals of the nodal slopes (``_fit_to_slopes``, weighted least squares with
 the cells' measured scatter, FIT_SIGMA_G in g and FIT_SIGMA_N in n; the last refined node
 held): there the cells' g scatter by about 1e-3 and their n by about 5e-4, and without the fit
@@ -37,17 +41,17 @@ U and SRR do not depend on w), so dh_c_dw is consistent with h_c (the dynamics u
 Jacobian of delta = delta_d(F) - h_c(F)). In the piezoviscous-rigid regime h_c rises slightly
 with load there, so dh_c_dw > 0 and K_oil = -L/dh_c_dw < 0: a physical result, kept.
 
-Domain (default axes): M 0.01-100, U 3e-14-6e-11, SRR 0-200, Hertz pressure up to P_CAP (2
-GPa), and the sliding number U_s = eta0 |u_s|/(E' R) = U SRR up to U_SLIDE_MAX (4e-10). The
+Domain (default axes): M 0.01-100, U 3e-14-6e-11, SRR 0 to S_top(U), which contains SRR
+0-200 with the sliding number U_s = eta0 |u_s|/(E' R) = U SRR up to U_SLIDE_MAX (4e-10), and
+Hertz pressure up to P_CAP (2 GPa). The
 default case (300-4000 r/min, 0.5x-2x the default viscosity, the rigid train's loads up to
 2.5x, |u_e| floored at 0.05 m/s) reaches M 0.03-102, U 1.0e-13-4.7e-11, SRR 0.3-147, U_s up
 to 1.8e-10 (at 2000 r/min 4.6e-11 and U 1.2e-11, both at the nose: u_s 5.2 m/s, R 6.1 mm),
-p_H up to 0.9 GPa (M above 100 only at 2.5x the rigid-train load). The corner of the box
-beyond U_SLIDE_MAX (high U with high SRR, i.e. sliding speeds of hundreds of m/s at cam
-radii: U 6e-11 with SRR 200 is u_s of 4.5 km/s at R = 20 mm) is left out: no cam reaches it,
-and its strongly shear-thinned films were the costliest quarter of the build and the
-evaluator's worst interpolation (load exponent n from 0.23 to 0.94 over SRR 26-200 at M 3.2,
-U 2.7e-11: up to 6 % of K_oil mid-cell, h_c up to 1.2 %).
+p_H up to 0.9 GPa (M above 100 only at 2.5x the rigid-train load). The corner beyond the
+sliding bound (high U with high SRR, i.e. sliding speeds of hundreds of m/s at cam radii:
+U 6e-11 with SRR 200 is u_s of 4.5 km/s at R = 20 mm) is left out: no cam reaches it, and its
+strongly shear-thinned films were the costliest quarter of the build and the evaluator's worst
+interpolation (load exponent n from 0.23 to 0.94 over SRR 26-200 at M 3.2, U 2.7e-11).
 
 The cells are solved by ``solve_line_contact`` with its defaults: the grid follows the
 solved film (``n_nodes="auto"``), h_c and h_min are Richardson extrapolated to zero spacing
@@ -62,49 +66,60 @@ describe one curve: the interpolant no longer bends between nodes whose h_c and 
 difference quotient of their h_c, and the M mid-cells up to 13 % off).
 
 Measured against direct solves at random points inside the domain (``measure_error``; seeds 1
-and 7, 40 points each), h_c has a median error of 0.010-0.011 % and a worst of 0.28 and
-0.50 %; the header of the committed table states its own check. Over the default 2000 r/min
-cycle the worst is 0.1-0.13 % (notebook 03). Between the nodes of one axis with the other two on
-nodes (``benchmarks/ehl_evaluator_midcells.py``, inside the domain) the worst is 0.75 %
-between the SRR nodes (420 points), 0.27 % between the M nodes (668) and 0.19 % between the U
-nodes (224).
+and 7, 40 points each), h_c has a median error of 0.007-0.009 % and a worst of 0.39 and
+0.19 %; the header of the committed table states its own check. Over the default 2000 r/min
+cycle the worst is 0.06 % (notebook 03). Between the nodes of one axis with the other two on
+nodes (``benchmarks/ehl_evaluator_midcells.py``, inside the domain) the worst is 0.45 %
+between the SRR nodes (568 points), 0.41 % between the M nodes (831) and 0.67 % between the U
+nodes (285).
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
 transition at M about 1-2.5, where h_c rises with load). The target, 1 % against direct
-solves, is met at the median everywhere and not at the worst points:
+solves, is met at the median everywhere and at most random points, not at the worst:
 
-- random points with |n| >= 0.1 (``measure_error``; seeds 1 and 7, 38 and 35 points): median
-  0.054 and 0.063 %, worst 1.23 and 1.92 %; n within 0.0031-0.0036 of the direct solve's
-  (median 0.0003). The benchmark's seed 11 (19 points): median 0.02 %, worst 0.95 %.
+- random points with |n| >= 0.1 (``measure_error``; seeds 1 and 7, 36 and 37 points): median
+  0.048 and 0.030 %, worst 0.85 and 2.1 %; n within 0.0020-0.0032 of the direct solve's
+  (median 0.0002). Seed 7's worst two are next to the Hertz-pressure cap (M 60, U 2.9e-11,
+  p_H 1.93 GPa: the stencil reaches cells above the cap, continued by extrapolation) and in
+  the deep transition at high U (M 1.2, U 4.1e-11, n -0.16: 2.05 %). The benchmark's seed 11
+  (19 points): median 0.01 %, worst 0.38 %. Sampled uniformly in ln(1 + SRR) over the box
+  SRR <= 200, U SRR <= 4e-10 instead (the previous table's coordinates; seeds 1, 7, 11, 3,
+  140 points), the worst is 0.64 %.
 - between the nodes of one axis (``benchmarks/ehl_evaluator_midcells.py``, points with
-  |n| >= 0.1): along SRR (364 points) median 0.01 %, worst 6.3 %, 4 % of the points above 1 %;
-  along M (556) median 0.04 %, worst 5.6 %, 4 % above 1 %; along U (200) median 0.02 %, worst
-  8.0 %, 3 % above 1 %. The worst are in the transition at high U (M 1.2-1.5, U 2.3e-11 and
-  above, where n dips to -0.26 and is sharp along ln M and ln U), in the first SRR cells at
-  high U and M 2-5 (n 0.11-0.14 varies along SRR faster than one cell follows: at M 2.7,
-  U 2.3e-11 it is flat from SRR 0 to 0.2 and rises by 0.013 to SRR 0.94), and at M 31-42,
-  U 6e-11 with sliding (n 0.22-0.28).
+  |n| >= 0.1): along SRR (501 points) median 0.03 %, worst 1.5 %, none above 1 %; along M
+  (704) median 0.02 %, worst 7.7 % (M 42, U 6e-11, p_H 1.9 GPa, next to the cap) and 3.7 %
+  in the transition, 3 % of the points above 1 %; along U (257) median 0.02 %, worst 8.0 %
+  (M 1.54, U 2.9e-11), 4 % above 1 %. In the transition at high U (M 1.2-1.7, U above 1e-11)
+  n dips to -0.28 and comes back to 0 within one refined M cell; there the direct solve itself
+  is not converged to 1 %: from 1025 to 2049 nodes its n moves by 0.001-0.002 at n -0.16 to
+  -0.23 and by 0.017 at n 0.
 - the 2000 r/min cycle (197 angles with |n| >= 0.1 on half-degree steps, against cold
-  solves): median 0.27 %, worst 1.31 % (M 1.5, the flank; ``benchmarks/ehl_koil_error_sources.py``
-  moves the worst angles onto table nodes: with M and U on nodes they are within 0.00-0.86 %).
+  solves): median 0.18 %, worst 1.36 % (M 1.6, the flank; ``benchmarks/ehl_koil_error_sources.py``
+  moves the worst angles onto table nodes: with M and U on nodes they are within 0.03-0.11 %).
 - the film states of the default case's simulated cycles
   (``benchmarks/ehl_evaluator_speeds.py``: 300, 1300, 2300, 3200 and 4000 r/min, 0.5 deg
-  steps, the EHL regime, direct solves at the same inputs): median per angle 0.05-0.54 %,
-  worst 1.8-4.9 % (M 1.5-2.6, the transition), 2-33 % of the angles with |n| >= 0.1 above
-  1 %; the regime median of K_oil, which can fall where n is small, within 1.5 % at four of
-  the speeds and 7 % low at 1300 r/min (n 0.03 at the median angle); h_c within 0.14 %.
+  steps, the EHL regime, direct solves at the same inputs): median per angle 0.02-0.28 %,
+  worst 1.8-4.6 % (M 1.5-2.6, the transition), 2-11 % of the angles with |n| >= 0.1 above
+  1 %; the regime median of K_oil within 0.6 % at every speed; h_c within 0.07 %. Part of
+  the worst is where the solver switches grids: at Moes's Hertzian film 0.75 and 4
+  (``solver.TRANSITION_H``) h_c steps by 1e-4 to 3e-4 between neighbouring cells (M 2.5-2.9
+  at U 1e-12: 3.4 % at 300 r/min).
 
-Before the sub-grid boundary, the cubic central film and the cold-grid path (the previous
-table): seeds 1 and 7 worst 1.29 and 2.19 % (median 0.08-0.18 %), M mid-cells worst 13 %
-(17 % of the points above 1 %), the 2000 r/min cycle worst 1.42 % (median 0.35 %), the
-simulated cycles worst 3.5-7.3 %.
+Before the SRR coordinate of each U line (uniform in ln(1 + SRR) at every U, up to 200,
+lines beyond the sliding bound extrapolated), with the M refinement ending at 5.6 and the
+solver's grid switch at H 2.5 (the previous table): seeds 1 and 7 worst 1.23 and 1.92 % on
+the box sampling (median 0.054-0.063 %), SRR mid-cells worst 6.3 % (4 % above 1 %), the
+2000 r/min cycle median 0.27 %, the simulated cycles median 0.05-0.54 %, worst 1.8-4.9 %.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: 93-96 CPU seconds of solves in four builds on this machine when it
-was idle (107 of the 117 lines of 29 cells, the others beyond U_SLIDE_MAX), 47-49 s wall on
-two cores, under the minute aimed at (``benchmarks/ehl_build.py``). The sub-grid boundary
+it runs on two processes: 112-120 CPU seconds of solves in four builds on this machine when
+it was idle (117 lines of 32 cells), 57-61 s wall on two cores, at the minute aimed at
+(``benchmarks/ehl_build.py``): the SRR axis's lines all inside the domain (nine per U, where
+the former axis solved 107 of 117 lines, ten of them only for the stencils), the M refinement
+up to 10 and the 1025-node grid up to Moes's Hertzian film 4 (it was 2.5) added a fifth to
+the 93-96 CPU seconds of the previous table. The sub-grid boundary
 costs about 40 % more per solve; the FFT film kernel (from 513 nodes) and the warm start of
 each cell from the previous cell's load tangent pay for it. When the machine is busy a build
 has taken two to three times as long. The header records the build's own.
@@ -118,9 +133,8 @@ Outside the table:
   nose and u_e passes through zero twice): the film is evaluated at |u_e| = floor, flag
   ``"entrainment floor"``. This stands in for the squeeze film that keeps the real film finite
   at the crossings (the direct solver has the squeeze term); it never raises mid-cycle;
-- U above U_hi or M above M_hi, SRR above its range or U SRR above U_SLIDE_MAX: clamped to
-  the edge (SRR to U_SLIDE_MAX / U), flag ``"clamped"`` (beyond M_hi, g is held, so h_c
-  follows Moes's load dependence);
+- U above U_hi or M above M_hi, SRR above S_top(U): clamped to the edge (SRR to S_top(U)),
+  flag ``"clamped"`` (beyond M_hi, g is held, so h_c follows Moes's load dependence);
 - w <= 0: every quantity NaN, flag ``"unloaded"``.
 """
 
@@ -143,12 +157,13 @@ from vtlib.ehl.solver import EHLConvergenceError
 
 TABLE_FILE = "ehl_film_table.npz"
 
-# table axes (defaults): ln M, ln U, ln(1 + SRR)
+# table axes (defaults): ln M, ln U, ln(1 + SRR_CLUSTER SRR / S_top(U))
 M_RANGE = (0.01, 100.0, 17)
 # the cells of the M axis between these two nodes are divided into this many: the
 # piezoviscous-rigid transition (M 0.56-5.6), where the load exponent n runs from about 0.6
-# through negative values and back to the elastic 0.1-0.2 within one cell of M_RANGE
-M_REFINE = (10**-0.25, 10**0.75, 4)
+# through negative values and back to the elastic 0.1-0.2 within one cell of M_RANGE, and the
+# first elastic cell (5.6-10: with it coarse, K_oil was up to 1.5 % off at random points there)
+M_REFINE = (10**-0.25, 10**1.0, 4)
 U_RANGE = (3e-14, 6e-11, 9)
 # the U cells between these two nodes are divided into this many: over the transition the dip
 # of the load exponent (n down to about -0.2 at M 1.3-1.9) deepens with U from about 1e-12 and
@@ -168,11 +183,24 @@ SRR_RANGE = (0.0, 200.0, 9)
 # two SRR nodes past it (the interpolation stencils of the points inside reach them);
 # evaluate() clamps SRR to U_SLIDE_MAX / U and flags "clamped"
 U_SLIDE_MAX = 4.0e-10
+# the SRR axis of the table line at speed number U runs from 0 to
+# S_top(U) = sqrt(2) / sqrt(SRR_max^-2 + (U / U_SLIDE_MAX)^2), a smooth form of
+# min(SRR_max, U_SLIDE_MAX / U) that contains it (equal where the two meet, U 2e-12; sqrt(2)
+# above it far from there), and its nodes are uniform in ln(1 + SRR_CLUSTER SRR / S_top(U)):
+# above U of about 2e-12 the axis is then one of the sliding number U SRR, with the nodes
+# spaced in its logarithm above U_SLIDE_MAX sqrt(2)/SRR_CLUSTER (7e-12) and uniformly below.
+# The Eyring shear thinning, and the film's response to it, are governed by the sliding
+# speed: at high U the load exponent rises and falls within SRR 0-3 (n 0.113, 0.125 and 0.074
+# at SRR 0, 0.7 and 2.8 at M 2.5, U 2.7e-11, a bump at a sliding number of 2e-11 to 5e-11 at
+# U 5e-12 to 6e-11), at low U its changes lie at SRR 50-200. A grid uniform in ln(1 + SRR) at
+# every U put two nodes on that bump at high U (up to 1.9 % of K_oil at random points), and
+# lines beyond the sliding bound were solved only for the stencils
+SRR_CLUSTER = 80.0
 # cells whose Hertz pressure exceeds this are not solved (the default case reaches 0.9 GPa):
 # they continue the last solved cell along M (g linearly in ln M); evaluate() flags them
 # "clamped"
 P_CAP = 2.0e9
-# above the refined M segment (M 5.6-100, four cells of a factor 1.78 each, the elastic
+# above the refined M segment (M 10-100, four cells of a factor 1.78 each, the elastic
 # regime where n varies slowly, 0.13-0.19) the evaluator fits the nodal g to the integrals of
 # the nodal slopes (_fit_to_slopes): there the cells' g scatter by about 1e-3 (Richardson
 # extrapolated h_c, grid correction 1-4 %) and their load exponents by about 5e-4 (the
@@ -186,8 +214,9 @@ TABLE_NODES = "auto"  # the solver's grid choice, with Richardson extrapolation
 INTERPOLATION = (
     "log_hc_ratio: quintic Hermite along ln M (nodal slopes from n_c, the Newton system's "
     "load exponent; nodal curvatures from their three-point differences) x cubic Hermite "
-    "along ln U (three-point slopes; Catmull-Rom where uniform) x Catmull-Rom along ln(1 + "
-    "SRR) (zero slope at SRR = 0: the padding layer mirrors the first SRR node); above the "
+    "along ln U (three-point slopes; Catmull-Rom where uniform) x Catmull-Rom along the SRR "
+    "coordinate ln(1 + k SRR / S_top(U)) (zero slope at SRR = 0: the padding layer mirrors "
+    "the first SRR node); above the "
     "refined M segment the nodal log_hc_ratio first fitted by weighted least squares to the "
     "integrals of the nodal slopes (sigma 1e-3 in g, 5e-4 in n; the last refined node held); "
     "dh_c/dw from the derivative of the same interpolant; trilinear for log_hmin_ratio, "
@@ -261,7 +290,8 @@ def _moes_H_slope(M, L):
 
 
 class FilmEvaluator:
-    """Table in (ln M, ln U, ln(1+SRR)) for one oil and E': polynomial h_c, trilinear rest.
+    """Table in (ln M, ln U, ln(1 + k SRR/S_top(U))) for one oil and E': polynomial h_c,
+    trilinear rest.
 
     See the module docstring.
     """
@@ -274,12 +304,19 @@ class FilmEvaluator:
         ax = header["axes"]
         lnm = np.log(axis_nodes(ax, "M"))
         lnu = np.log(axis_nodes(ax, "U"))
+        if "SRR cluster" not in ax:
+            raise ValueError(
+                "the table's SRR axis is the former one (uniform in ln(1 + SRR) at every U); "
+                "rebuild it: python -m vtlib.ehl.evaluator build"
+            )
+        self._ax = ax
+        self._srr_k = float(ax["SRR cluster"])
         self._x0 = [float(lnm[0]), float(lnu[0]), 0.0]
         self._n = [lnm.size, lnu.size, ax["SRR"][2]]
         self._dx = [
             (math.log(ax["M"][1]) - self._x0[0]) / (ax["M"][2] - 1),
             (math.log(ax["U"][1]) - self._x0[1]) / (ax["U"][2] - 1),
-            math.log1p(ax["SRR"][1]) / (self._n[2] - 1),
+            math.log1p(self._srr_k) / (self._n[2] - 1),
         ]
         # the M and U coordinates have up to three uniform segments: coarse, refined, coarse
         self._m_seg = _segments(lnm, ax, "M", self._dx[0])
@@ -321,9 +358,16 @@ class FilmEvaluator:
         self._c0 = g.shape[1] * g.shape[2]
         self._eta0 = lub.eta0
         self._tau0 = lub.tau0
-        # the sliding number U SRR the table covers (tables made before it had none)
+        # S_top(U) = sqrt(2) / sqrt(a + (U b)^2) (srr_top)
         slide = ax.get("sliding number U SRR max")
-        self.u_slide_max = math.inf if slide is None else float(slide)
+        self._srr_a = float(ax["SRR"][1]) ** -2
+        self._srr_b = 0.0 if slide is None else 1.0 / float(slide)
+        self._srr_c = 1.0 if slide is None else math.sqrt(2.0)
+
+    def srr_top(self, U):
+        """The largest SRR the table covers at speed number ``U`` (:func:`srr_top`); above
+        it evaluate() holds SRR there and flags the state "clamped"."""
+        return self._srr_c / math.sqrt(self._srr_a + (U * self._srr_b) ** 2)
 
     _moes_H = staticmethod(_moes_H)
 
@@ -469,9 +513,10 @@ class FilmEvaluator:
         M = wp / math.sqrt(2.0 * U)
         L = self._G * (2.0 * U) ** 0.25
         srr = us / u
-        slide_clamped = U * srr > self.u_slide_max
+        top = self._srr_c / math.sqrt(self._srr_a + (U * self._srr_b) ** 2)
+        slide_clamped = srr > top
         if slide_clamped:
-            srr = self.u_slide_max / U
+            srr = top
         cm = _coordinate(math.log(M), self._x0[0], self._dx[0], self._m_seg)
         rigid = cm < 0.0
         M_eval = M
@@ -481,7 +526,7 @@ class FilmEvaluator:
         c = (
             max(cm, 0.0),
             _coordinate(math.log(U), self._x0[1], self._dx[1], self._u_seg),
-            math.log1p(srr) / self._dx[2],
+            math.log1p(self._srr_k * srr / top) / self._dx[2],
         )
         idx, frac, out = self._cells(c)
         g, dg = self._hermite_g(idx, frac)
@@ -586,6 +631,24 @@ def axis_nodes(ax, key):
         )
     mid = np.linspace(c[ia], c[ib], (ib - ia) * k + 1)
     return np.exp(np.concatenate([c[:ia], mid, c[ib + 1 :]]))
+
+
+def srr_top(U, ax):
+    """The top of the SRR axis of table axes ``ax`` at speed number ``U`` (``SRR_CLUSTER``'s
+    comment): the header's SRR maximum if it sets no sliding bound."""
+    top = ax["SRR"][1]
+    slide = ax.get("sliding number U SRR max")
+    if slide is None:
+        return float(top)
+    return math.sqrt(2.0) / math.hypot(1.0 / top, U / slide)
+
+
+def srr_nodes(U, ax):
+    """The SRR nodes of the table line at speed number ``U``: uniform in
+    ln(1 + k SRR / S_top(U)), k the axes' "SRR cluster"."""
+    k = ax["SRR cluster"]
+    t = np.linspace(0.0, math.log1p(k), int(ax["SRR"][2]))
+    return np.expm1(t) * (srr_top(U, ax) / k)
 
 
 def m_nodes(ax):
@@ -805,17 +868,6 @@ def _fill_along_u(table, ln_u, coarse):
         table[:, :, j, :][hole] = est[hole]
 
 
-def _fill_along_srr(table):
-    """Fill the NaN cells of ``table`` (fields x M x U x SRR) that follow three finite ones
-    along the (uniform) ln(1 + SRR) axis by quadratic extrapolation, node after node
-    (f_k = 3 f_k-1 - 3 f_k-2 + f_k-3, as :func:`_pad`), in place."""
-    for k in range(3, table.shape[3]):
-        prev = table[..., k - 3 : k]
-        hole = np.isnan(table[..., k]) & np.all(np.isfinite(prev), axis=-1)
-        est = _quadratic_next(prev[..., 2], prev[..., 1], prev[..., 0])
-        table[..., k][hole] = est[hole]
-
-
 def build_table(
     lubricant,
     e_prime,
@@ -826,6 +878,7 @@ def build_table(
     u_refine_m_band=U_REFINE_M_BAND,
     srr_range=SRR_RANGE,
     u_slide_max=U_SLIDE_MAX,
+    srr_cluster=SRR_CLUSTER,
     n_nodes=TABLE_NODES,
     progress=False,
     workers=2,
@@ -833,9 +886,9 @@ def build_table(
     """Build the evaluator table by direct solves (warm-started along M), one table line
     per task on ``workers`` processes (1: in this process). Returns (table, header).
 
-    The lines (U, SRR) with U times the SRR node two below theirs at or above ``u_slide_max``
-    (the sliding number U SRR the table covers) are not solved: their cells continue the
-    solved ones along ln(1 + SRR) (:func:`_fill_along_srr`); ``None``: every line solved.
+    The SRR nodes of each U line run up to S_top(U) (:func:`srr_top`: ``srr_range``'s top at
+    low U, the sliding number U SRR ``u_slide_max`` above; ``None``: up to ``srr_range``'s top
+    at every U), uniform in ln(1 + ``srr_cluster`` SRR / S_top(U)) (:func:`srr_nodes`).
     ``progress``: a progress bar over the lines (tqdm, on stderr) and a summary when done."""
     ep = V.positive("e_prime", e_prime, "Pa")
     lub = lubricant
@@ -843,22 +896,23 @@ def build_table(
     Ms = m_nodes(m_ax)
     u_ax = {"U": list(u_range), "U refine": None if u_refine is None else list(u_refine)}
     Us = axis_nodes(u_ax, "U")
-    Ss = np.expm1(np.linspace(0.0, math.log1p(srr_range[1]), srr_range[2]))
     if u_slide_max is not None:
-        # SRR nodes 0 to 2 are solved on every line (U times node 0 is 0)
         u_slide_max = V.positive("u_slide_max", u_slide_max, "(sliding number eta0 u_s/(E' R))")
-    table = np.full((len(FIELDS), Ms.size, Us.size, Ss.size), np.nan)
+    srr_cluster = V.positive("srr_cluster", srr_cluster, "(-)")
+    V.positive("srr_range top", srr_range[1], "(-)")
+    s_ax = {
+        "SRR": [srr_range[0], srr_range[1], srr_range[2]],
+        "sliding number U SRR max": u_slide_max,
+        "SRR cluster": srr_cluster,
+    }
+    n_srr = int(srr_range[2])
+    table = np.full((len(FIELDS), Ms.size, Us.size, n_srr), np.nan)
     fine, failed = [], []
     t0 = time.perf_counter()
     # the lines of fast speed and high slide-to-roll ratio need the finest grids: first, so
     # that the pool's two processes finish together
     jobs = sorted(
-        (
-            (j, k)
-            for j in range(Us.size)
-            for k in range(Ss.size)
-            if u_slide_max is None or k <= 1 or Us[j] * Ss[k - 2] < u_slide_max
-        ),
+        ((j, k) for j in range(Us.size) for k in range(n_srr)),
         key=lambda t: -(t[0] + t[1]),
     )
     # the U nodes of the coarse axis, and the M cells solved on the lines of the others
@@ -867,8 +921,9 @@ def build_table(
     band = np.ones(Ms.size, bool)
     if u_refine_m_band is not None:
         band = (Ms >= u_refine_m_band[0] * (1 - 1e-9)) & (Ms <= u_refine_m_band[1] * (1 + 1e-9))
+    srr = [srr_nodes(u, s_ax) for u in Us]
     tasks = [
-        (Ms, Us[j], Ss[k], lub, ep, n_nodes, np.ones(Ms.size, bool) if j in coarse_u else band)
+        (Ms, Us[j], srr[j][k], lub, ep, n_nodes, np.ones(Ms.size, bool) if j in coarse_u else band)
         for j, k in jobs
     ]
     from tqdm import tqdm
@@ -895,10 +950,7 @@ def build_table(
         fine += f
         failed += x
         cpu += c
-    # the lines beyond the sliding bound along SRR (on every line solved over some M: the
-    # coarse U nodes complete), then the refined U nodes' cells outside their M band along U
-    # from those complete coarse lines
-    _fill_along_srr(table)
+    # the refined U nodes' cells outside their M band along U from the complete coarse lines
     _fill_along_u(table, np.log(Us), coarse_u)
     seconds = time.perf_counter() - t0
     if progress:
@@ -920,10 +972,16 @@ def build_table(
             "U refine lines solved over M": None
             if u_refine_m_band is None
             else list(u_refine_m_band),
-            "SRR": [srr_range[0], srr_range[1], srr_range[2]],
+            "SRR": s_ax["SRR"],
             "sliding number U SRR max": u_slide_max,
+            "SRR cluster": srr_cluster,
+            "SRR top": "S_top(U) = sqrt(2) / sqrt(SRR_max^-2 + (U / (U SRR)_max)^2), with "
+            "SRR_max the SRR maximum and (U SRR)_max the sliding number maximum above "
+            "(S_top = SRR_max at every U without a sliding number maximum): it contains "
+            "SRR <= SRR_max with U SRR <= (U SRR)_max",
             "spacing": "uniform in ln M and ln U (mean speed; on each, the cells between "
-            "the two refine nodes divided into its count), and in ln(1 + SRR)",
+            "the two refine nodes divided into its count); along SRR, on the line at U, "
+            "uniform in ln(1 + k SRR / S_top(U)) from 0 to S_top(U), k the SRR cluster",
             "Hertz pressure cap [Pa]": P_CAP,
         },
         "n_nodes": n_nodes,
@@ -932,9 +990,8 @@ def build_table(
         "load derivatives with the solve on every other node; each cell on the grid a cold "
         "solve builds (reuse_grid=False), h_c and its load exponent at the outlet boundary's "
         "sub-grid position, the exponent along the cold solves' grid path",
+        "lines (U, SRR)": len(jobs),
         "cells per grid size (nodes: cells)": dict(sorted(grids.items(), key=lambda t: int(t[0]))),
-        "lines solved (U, SRR)": f"{len(jobs)} of {Us.size * Ss.size}; the others, beyond "
-        "the sliding number U SRR max, continued along ln(1 + SRR) by quadratic extrapolation",
         f"cells solved on the fallback grid of {FALLBACK_NODES} nodes (M, U, SRR)": fine,
         "cells not converged, continued from the previous M (M, U, SRR)": failed,
         "lubricant": _lubricant_dict(lub),
@@ -953,8 +1010,8 @@ def build_table(
 
 def measure_error(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
     """Relative errors of h_c and K_oil against direct solves at random points inside the
-    table (uniform in the table coordinates, Hertz pressure below P_CAP, the sliding number
-    U SRR below the table's bound, |u_e| above the floor), and the consistency of dh_c_dw
+    table (uniform in the table coordinates, SRR up to the axis top at each U, Hertz pressure
+    below P_CAP, |u_e| above the floor), and the consistency of dh_c_dw
     with a central difference of the evaluator's own h_c (relative step 1e-4).
 
     K_oil's relative error is unbounded where the load exponent n = -d ln h_c/d ln w crosses
@@ -971,9 +1028,8 @@ def measure_error(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
         U = math.exp(rng.uniform(math.log(ax["U"][0]), math.log(ax["U"][1])))
         if _hertz_pressure(M, U, ep) > P_CAP:
             continue
-        srr = math.expm1(rng.uniform(0.0, math.log1p(ax["SRR"][1])))
-        if U * srr > ev.u_slide_max:
-            continue
+        k = ax["SRR cluster"]
+        srr = math.expm1(rng.uniform(0.0, math.log1p(k))) * ev.srr_top(U) / k
         # a radius that keeps |u_e| above the entrainment floor (the answer in these groups
         # does not depend on R): floor points are a rule, not an interpolation error
         r_floor = 1.01 * ev.entrainment_floor * lub.eta0 / (U * ep)
@@ -1021,8 +1077,8 @@ def error_statement(err):
     wa = err["h_c worst at"]
     return (
         f"h_c against direct solves at {err['points']} random points (seed {err['seed']}) "
-        "inside the table's domain (Hertz pressure up to the cap, the sliding number U SRR "
-        f"up to its bound): median {100 * err['h_c median']:.2g} %, worst "
+        "inside the table's domain (Hertz pressure up to the cap, SRR up to the axis top at "
+        f"each U): median {100 * err['h_c median']:.2g} %, worst "
         f"{100 * err['h_c max']:.2g} % (at M = {wa['M']:.3g}, U = {wa['U']:.3g}, "
         f"SRR = {wa['SRR']:.3g}, p_H = {wa['p_H [Pa]'] / 1e9:.2g} GPa); worst "
         f"{100 * err['h_c max where p_H <= 1 GPa (the default case' + chr(39) + 's reach)']:.2g} "
@@ -1039,9 +1095,9 @@ def error_statement(err):
         f"{err['dh_c_dw vs difference of own h_c, max abs error in n']:.1g} in n). Random "
         "points rarely land where n varies fastest: benchmarks/ehl_evaluator_midcells.py "
         "measures the evaluator between the nodes of each axis (for the default oil's table "
-        "K_oil is up to 8.0 % off between the U nodes and 5.6 % between the M nodes in the "
-        "piezoviscous-rigid transition at U of 2.3e-11 and above, and up to 6.3 % between the "
-        "SRR nodes; h_c is within 0.75 %)."
+        "K_oil is up to 8.0 % off between the U nodes and 3.7 % between the M nodes in the "
+        "piezoviscous-rigid transition at U of 1e-11 and above, 7.7 % between the M nodes "
+        "next to the cap, and up to 1.5 % between the SRR nodes; h_c is within 0.67 %)."
     )
 
 
