@@ -129,40 +129,6 @@ def _converged_exponent(w, r, u, us, lub):
     return (4.0 * n[1] - n[0]) / 3.0
 
 
-def _moes_film_point(H, U, srr, lub):
-    """The (w, R, u_e, u_s) at which Moes's Hertzian film (the solver's grid rule) is H."""
-    lo, hi = 0.1, 100.0
-    for _ in range(60):
-        M = math.sqrt(lo * hi)
-        w, r, u, us = _dimensionless_point(M, U, srr, lub)
-        if solver._moes_hc_hertzian(*solver.moes_groups(w, r, E_PRIME, u, lub)) > H:
-            lo = M
-        else:
-            hi = M
-    return w, r, u, us
-
-
-def test_grid_switch_of_the_transition_steps_h_c_little():
-    # at the ends of TRANSITION_H the default grid changes from the 513 + 257 pair to the
-    # 1025 + 513 pair; neighbouring cells of the evaluator's table then differ in grid, and a
-    # step of h_c between them bends its interpolant (K_oil, from the slope, is sensitive to
-    # 1e-4). Just inside each end the two pairs' h_c agree within 2.5e-4 (0.5e-4 to 1.95e-4
-    # measured); at H 2.45, the former upper end, they differ by more than 3e-4 at high U
-    # (2.6e-4 at U 5e-12, 4.1e-4 at U 4e-11)
-    lub = ehl.load_lubricant()
-    assert solver.TRANSITION_H == (0.75, 4.0)
-
-    def step(H, U):
-        w, r, u, us = _moes_film_point(H, U, 0.5, lub)
-        pair = [ehl.solve_line_contact(w, r, E_PRIME, u, us, lub, n_nodes=n) for n in (513, 1025)]
-        return abs(pair[0].h_c / pair[1].h_c - 1.0)
-
-    for U in (5e-12, 4e-11):
-        assert step(0.76, U) < 2.5e-4
-        assert step(3.9, U) < 2.5e-4
-    assert step(2.45, 4e-11) > 3e-4
-
-
 def test_load_exponent_through_the_piezoviscous_rigid_transition():
     # M = 1.53, U 8e-12, SRR 0.77 (a flank angle of the default cycle at 2000 r/min): h_c
     # rises with load (n about -0.21). The default there is the 1025 + 513 pair

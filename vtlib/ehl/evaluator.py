@@ -79,50 +79,56 @@ transition at M about 1-2.5, where h_c rises with load). The target, 1 % against
 solves, is met at the median everywhere and at most random points, not at the worst:
 
 - random points with |n| >= 0.1 (``measure_error``; seeds 1 and 7, 36 and 37 points): median
-  0.048 and 0.030 %, worst 0.85 and 2.1 %; n within 0.0020-0.0032 of the direct solve's
-  (median 0.0002). Seed 7's worst two are next to the Hertz-pressure cap (M 60, U 2.9e-11,
-  p_H 1.93 GPa: the stencil reaches cells above the cap, continued by extrapolation) and in
-  the deep transition at high U (M 1.2, U 4.1e-11, n -0.16: 2.05 %). The benchmark's seed 11
-  (19 points): median 0.01 %, worst 0.38 %. Sampled uniformly in ln(1 + SRR) over the box
+  0.045 and 0.029 %, worst 0.85 and 3.9 %; n within 0.0050-0.0059 of the direct solve's
+  (median 0.0002). Seed 7's worst two are in the deep transition at high U (M 1.2, U 4.1e-11,
+  n -0.16: 3.9 %, where the solver's grid switches, see below) and next to the Hertz-pressure
+  cap (M 60, U 2.9e-11, p_H 1.93 GPa, 2.1 %: the stencil reaches cells above the cap,
+  continued by extrapolation). The benchmark's seed 11 (19 points): median 0.01 %, worst
+  0.38 %. Sampled uniformly in ln(1 + SRR) over the box
   SRR <= 200, U SRR <= 4e-10 instead (the previous table's coordinates; seeds 1, 7, 11, 3,
   140 points), the worst is 0.64 %.
 - between the nodes of one axis (``benchmarks/ehl_evaluator_midcells.py``, points with
   |n| >= 0.1): along SRR (501 points) median 0.03 %, worst 1.5 %, none above 1 %; along M
-  (704) median 0.02 %, worst 7.7 % (M 42, U 6e-11, p_H 1.9 GPa, next to the cap) and 3.7 %
-  in the transition, 3 % of the points above 1 %; along U (257) median 0.02 %, worst 8.0 %
-  (M 1.54, U 2.9e-11), 4 % above 1 %. In the transition at high U (M 1.2-1.7, U above 1e-11)
-  n dips to -0.28 and comes back to 0 within one refined M cell; there the direct solve itself
-  is not converged to 1 %: from 1025 to 2049 nodes its n moves by 0.001-0.002 at n -0.16 to
-  -0.23 and by 0.017 at n 0.
+  (705) median 0.03 %, worst 7.7 % (M 42, U 6e-11, p_H 1.9 GPa, next to the cap) and 5.6 %
+  in the transition (M 1.24, U 2.3e-11, at the grid switch), 4 % of the points above 1 %;
+  along U (257) median 0.02 %, worst 8.0 % (M 1.54, U 2.9e-11), 4 % above 1 %. In the
+  transition at high U (M 1.2-1.7, U above 1e-11) n dips to -0.28 and comes back to 0 within
+  one refined M cell; there the direct solve itself is not converged to 1 %: from 1025 to 2049
+  nodes its n moves by 0.001-0.002 at n -0.16 to -0.23 and by 0.017 at n 0.
 - the 2000 r/min cycle (197 angles with |n| >= 0.1 on half-degree steps, against cold
-  solves): median 0.18 %, worst 1.36 % (M 1.6, the flank; ``benchmarks/ehl_koil_error_sources.py``
+  solves): median 0.17 %, worst 1.36 % (M 1.6, the flank; ``benchmarks/ehl_koil_error_sources.py``
   moves the worst angles onto table nodes: with M and U on nodes they are within 0.03-0.11 %).
 - the film states of the default case's simulated cycles
   (``benchmarks/ehl_evaluator_speeds.py``: 300, 1300, 2300, 3200 and 4000 r/min, 0.5 deg
-  steps, the EHL regime, direct solves at the same inputs): median per angle 0.02-0.28 %,
-  worst 1.8-4.6 % (M 1.5-2.6, the transition), 2-11 % of the angles with |n| >= 0.1 above
-  1 %; the regime median of K_oil within 0.6 % at every speed; h_c within 0.07 %. Part of
-  the worst is where the solver switches grids: at Moes's Hertzian film 0.75 and 4
-  (``solver.TRANSITION_H``) h_c steps by 1e-4 to 3e-4 between neighbouring cells (M 2.5-2.9
-  at U 1e-12: 3.4 % at 300 r/min).
+  steps, the EHL regime, direct solves at the same inputs): median per angle 0.02-0.35 %,
+  worst 1.8-4.8 % (M 1.5-2.6, the transition), 2-14 % of the angles with |n| >= 0.1 above
+  1 %; the regime median of K_oil within 1.8 % at four of the speeds and 6.8 % low at 1300
+  r/min (n 0.03 at the median angle); h_c within 0.07 %.
+- Part of the worst is where the solver switches grids: at Moes's Hertzian film 0.75 and 2.5
+  (``solver.TRANSITION_H``) h_c steps by 0.5e-4 to 4e-4 between neighbouring cells solved on
+  the two grids, and the interpolant bends across the step (M 2.5-2.9 at U 1e-12: 3.4 % at
+  300 r/min; M 1.2 at U 4.1e-11: 3.9 %). Tried: an upper switch at H 4 halves the step there
+  (seed 7's worst 2.05 %), and solving the cells near each end on both grids and blending
+  their films removes it (1.75 % there; what is left is the interpolation along M); each cost
+  about a tenth more build time (5 s), which the build's minute did not leave.
 
 Before the SRR coordinate of each U line (uniform in ln(1 + SRR) at every U, up to 200,
-lines beyond the sliding bound extrapolated), with the M refinement ending at 5.6 and the
-solver's grid switch at H 2.5 (the previous table): seeds 1 and 7 worst 1.23 and 1.92 % on
-the box sampling (median 0.054-0.063 %), SRR mid-cells worst 6.3 % (4 % above 1 %), the
-2000 r/min cycle median 0.27 %, the simulated cycles median 0.05-0.54 %, worst 1.8-4.9 %.
+lines beyond the sliding bound extrapolated) and with the M refinement ending at 5.6 (the
+previous table): seeds 1 and 7 worst 1.23 and 1.92 % on the box sampling (median
+0.054-0.063 %), SRR mid-cells worst 6.3 % (4 % above 1 %), the 2000 r/min cycle median
+0.27 %, the simulated cycles median 0.05-0.54 %, worst 1.8-4.9 %.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: 112-120 CPU seconds of solves in four builds on this machine when
-it was idle (117 lines of 32 cells), 57-61 s wall on two cores, at the minute aimed at
-(``benchmarks/ehl_build.py``): the SRR axis's lines all inside the domain (nine per U, where
-the former axis solved 107 of 117 lines, ten of them only for the stencils), the M refinement
-up to 10 and the 1025-node grid up to Moes's Hertzian film 4 (it was 2.5) added a fifth to
-the 93-96 CPU seconds of the previous table. The sub-grid boundary
-costs about 40 % more per solve; the FFT film kernel (from 513 nodes) and the warm start of
-each cell from the previous cell's load tangent pay for it. When the machine is busy a build
-has taken two to three times as long. The header records the build's own.
+it runs on two processes: 105-120 CPU seconds of solves in four builds on this machine when
+it was idle (117 lines of 32 cells), 53-61 s wall on two cores, under the minute aimed at in
+three of the four (``benchmarks/ehl_build.py``; the same build's CPU time has varied by 15 %
+from one hour to the next on this machine): the SRR axis's lines all inside the domain (nine
+per U, where the former axis solved 107 of 117 lines, ten of them only for the stencils) and
+the M refinement up to 10 added a seventh to the 93-96 CPU seconds of the previous table. The
+sub-grid boundary costs about 40 % more per solve; the FFT film kernel (from 513 nodes) and the
+warm start of each cell from the previous cell's load tangent pay for it. When the machine is
+busy a build has taken two to three times as long. The header records the build's own.
 
 Outside the table:
 
@@ -1095,7 +1101,7 @@ def error_statement(err):
         f"{err['dh_c_dw vs difference of own h_c, max abs error in n']:.1g} in n). Random "
         "points rarely land where n varies fastest: benchmarks/ehl_evaluator_midcells.py "
         "measures the evaluator between the nodes of each axis (for the default oil's table "
-        "K_oil is up to 8.0 % off between the U nodes and 3.7 % between the M nodes in the "
+        "K_oil is up to 8.0 % off between the U nodes and 5.6 % between the M nodes in the "
         "piezoviscous-rigid transition at U of 1e-11 and above, 7.7 % between the M nodes "
         "next to the cap, and up to 1.5 % between the SRR nodes; h_c is within 0.67 %)."
     )

@@ -108,13 +108,13 @@ SINGLE_PRECISION_NODES = 400
 # _fixed_node_exponent, at flank angles of the default cycle and random transition points;
 # at H 2.36, M 1.2, n -0.136: 0.0061 against 0.0016; at H 0.81-0.83, n 0.155, flank angles
 # of the 2000 r/min cycle: 0.0024-0.0037 against 0.0002; at H 0.76 0.0010, at H 0.4-0.56
-# within 0.0008 on 513 nodes; these figures predate the sub-grid boundary). The upper end was
-# 2.5 until the grids' h_c were compared across it: there the 513-node pair's h_c is 2.5e-4 to
-# 5e-4 off the 1025-node pair's (at H 4 1e-4 to 1.4e-4, at H 6 5e-5), and that step between
-# neighbouring cells of the evaluator's table bent its interpolant, 2-4 % of K_oil off near
-# the switch at high U (M 1.2, U 4e-11); the 513-node pair's load exponent is within 0.001 of
-# the 1025-node pair's at H 2.6-3.7
-TRANSITION_H = (0.75, 4.0)
+# within 0.0008 on 513 nodes; these figures predate the sub-grid boundary). At the ends the
+# two pairs' h_c differ: by 0.5e-4 to 1e-4 at H 0.76, by 1.5e-4 to 4.1e-4 at H 2.45 (U 3e-13 to
+# 4e-11; at H 3.9 by 0.75e-4 to 2e-4), a step between neighbouring cells of the evaluator's
+# table that bends its interpolant near the switch (up to 3.9 % of K_oil at M 1.2, U 4.1e-11).
+# An upper end at H 4 halves the step there but costs about a tenth more build time (1278
+# instead of 981 cells on 1025 nodes, 5 s), which the build's minute does not leave
+TRANSITION_H = (0.75, 2.5)
 TRANSITION_NODES = 1025
 # h_c and its load derivative at the outlet boundary's sub-grid position
 # (_boundary_envelope), in place of those with the boundary pinned to a node
