@@ -291,6 +291,8 @@ def test_evaluator_refuses_a_table_of_the_former_srr_axis(ev):
 
 
 def test_evaluator_clamps_srr_at_the_axis_top(ev):
+    from vtlib.ehl.evaluator import srr_top
+
     # beyond the top of the SRR axis at this U (sliding speeds no cam reaches) SRR is held at
     # the top and the state flagged; inside, nothing is flagged
     lub, ep = ev.lubricant, ev.e_prime
@@ -298,6 +300,8 @@ def test_evaluator_clamps_srr_at_the_axis_top(ev):
     U = lub.eta0 * u / (ep * R)
     us_bound = ev.srr_top(U) * u
     assert U * ev.srr_top(U) >= 4e-10  # the sliding number the table covers, at least
+    for UU in (1e-14, U, 1e-9):  # the evaluator's constants give the axes' own top
+        assert ev.srr_top(UU) == pytest.approx(srr_top(UU, ev.header["axes"]), rel=1e-14)
     w = 2e5
     inside = ev.evaluate(w, R, u, 0.9 * us_bound)
     at = ev.evaluate(w, R, u, us_bound * (1.0 - 1e-12))

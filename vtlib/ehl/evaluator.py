@@ -184,10 +184,10 @@ SRR_RANGE = (0.0, 200.0, 9)
 # the sliding number U_s = eta0 |u_s|/(E' R) = U SRR that the table covers: twice the largest
 # the default case reaches over its region (1.8e-10: 4.6e-11 at 2000 r/min, times 2 for
 # 4000 r/min and 2 for twice the viscosity), i.e. u_s of 46 m/s at the default cam's nose
-# radius (6.1 mm) with the default oil. The lines beyond it (high U with high SRR: sliding
-# speeds no cam reaches, and a quarter of the solves' cost) are not solved but for the first
-# two SRR nodes past it (the interpolation stencils of the points inside reach them);
-# evaluate() clamps SRR to U_SLIDE_MAX / U and flags "clamped"
+# radius (6.1 mm) with the default oil. Beyond it (high U with high SRR: sliding speeds no
+# cam reaches, and strongly shear-thinned films that were a quarter of the solves' cost) the
+# SRR axis does not reach (S_top below); evaluate() clamps SRR to S_top(U) and flags
+# "clamped"
 U_SLIDE_MAX = 4.0e-10
 # the SRR axis of the table line at speed number U runs from 0 to
 # S_top(U) = sqrt(2) / sqrt(SRR_max^-2 + (U / U_SLIDE_MAX)^2), a smooth form of
@@ -315,7 +315,6 @@ class FilmEvaluator:
                 "the table's SRR axis is the former one (uniform in ln(1 + SRR) at every U); "
                 "rebuild it: python -m vtlib.ehl.evaluator build"
             )
-        self._ax = ax
         self._srr_k = float(ax["SRR cluster"])
         self._x0 = [float(lnm[0]), float(lnu[0]), 0.0]
         self._n = [lnm.size, lnu.size, ax["SRR"][2]]
@@ -371,8 +370,9 @@ class FilmEvaluator:
         self._srr_c = 1.0 if slide is None else math.sqrt(2.0)
 
     def srr_top(self, U):
-        """The largest SRR the table covers at speed number ``U`` (:func:`srr_top`); above
-        it evaluate() holds SRR there and flags the state "clamped"."""
+        """The largest SRR the table covers at speed number ``U`` (:func:`srr_top`, from
+        constants set once); above it evaluate() holds SRR there and flags the state
+        "clamped"."""
         return self._srr_c / math.sqrt(self._srr_a + (U * self._srr_b) ** 2)
 
     _moes_H = staticmethod(_moes_H)
@@ -519,7 +519,7 @@ class FilmEvaluator:
         M = wp / math.sqrt(2.0 * U)
         L = self._G * (2.0 * U) ** 0.25
         srr = us / u
-        top = self._srr_c / math.sqrt(self._srr_a + (U * self._srr_b) ** 2)
+        top = self.srr_top(U)
         slide_clamped = srr > top
         if slide_clamped:
             srr = top
