@@ -61,7 +61,7 @@ def _whole_array_block(G, bm1, b0, bp1, bm2, dl, lo, up, lo2, a, b, out):
 
 
 def _lines_cpu(lub):
-    Ms = E.m_nodes({"M": list(E.M_RANGE), "M refine": list(E.M_REFINE)})
+    Ms = E.m_nodes({"M": list(E.M_RANGE), "M refine": list(E.M_REFINE), "M drop": E.M_DROP})
     Us = E.axis_nodes({"U": list(E.U_RANGE), "U refine": list(E.U_REFINE)}, "U")
     ax = {
         "SRR": list(E.SRR_RANGE),

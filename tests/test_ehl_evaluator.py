@@ -156,10 +156,10 @@ def test_quintic_along_m_reproduces_a_cubic_in_ln_m(ev):
         for j, y in enumerate(lnu):
             t[1, i, j, :] = -fp(x) - _dln_moes(math.exp(x), ev._G * (2.0 * math.exp(y)) ** 0.25)
     e2 = FilmEvaluator(t, ev.header)
-    seg = e2._m_seg
-    xs = np.concatenate([np.linspace(lnm[0], lnm[-1], 41), [seg[0] + 1e-3, seg[1] - 1e-3]])
+    ra, rb = (math.log(v) for v in ax["M refine"][:2])
+    xs = np.concatenate([np.linspace(lnm[0], lnm[-1], 41), [ra + 1e-3, rb - 1e-3]])
     for x in xs:
-        c = (_coordinate(x, e2._x0[0], e2._dx[0], seg), 4.3, 1.7)
+        c = (_coordinate(x, e2._lnm), 4.3, 1.7)
         idx, frac, _ = e2._cells(c)
         g, dg = e2._hermite_g(idx, frac)
         assert g == pytest.approx(f(x), abs=1e-11)
@@ -176,7 +176,7 @@ def test_fit_to_slopes_takes_out_scatter_of_the_values(ev):
     # the scatter (they follow the slopes from the held node, itself off by sigma_g);
     # consistent data come back unchanged, as does everything up to the held node
     lnm = np.log(axis_nodes(ev.header["axes"], "M"))
-    first = ev._m_seg[3]
+    first = ev._m_fit_from
 
     def f(x):
         return 0.3 - 0.2 * x + 0.05 * x**2 - 0.01 * x**3
@@ -259,6 +259,7 @@ def test_srr_axis_top_contains_the_box_and_follows_the_sliding_bound():
     small = dict(
         m_range=(1.0, 4.0, 2),
         m_refine=None,
+        m_drop=(),
         u_range=(1e-12, 1e-11, 2),
         u_refine=None,
         u_refine_m_band=None,
@@ -279,6 +280,26 @@ def test_srr_axis_top_contains_the_box_and_follows_the_sliding_bound():
     for kw, name in (({"u_slide_max": -1.0}, "u_slide_max"), ({"srr_cluster": 0.0}, "srr")):
         with pytest.raises(ValueError, match=name):
             build_table(lub, E_PRIME, **kw)
+
+
+def test_axis_nodes_refine_drop_and_explicit_lists(ev):
+    from vtlib.ehl.evaluator import M_DROP, axis_nodes
+
+    ax = {"M": [0.01, 100.0, 17], "M refine": [10**-0.25, 10.0, 4]}
+    full = axis_nodes(ax, "M")
+    assert full.size == 32 and np.allclose(np.diff(np.log(full))[7:27], 0.25 * math.log(10) / 4)
+    dropped = axis_nodes(dict(ax, **{"M drop": list(M_DROP)}), "M")
+    assert dropped.size == 29 and not np.any(np.isclose(dropped[:, None], M_DROP, rtol=1e-9))
+    # the committed table lists its nodes, and they are those of its spec
+    hax = ev.header["axes"]
+    spec = {k: hax[k] for k in ("M", "M refine", "M drop")}
+    assert np.allclose(hax["M nodes"], axis_nodes(spec, "M"), rtol=1e-12)
+    assert np.allclose(axis_nodes(hax, "M"), hax["M nodes"], rtol=0.0)
+    for bad in ({"M drop": [0.02]}, {"M drop": [0.01]}):  # not a node; an end node
+        with pytest.raises(ValueError, match="M drop"):
+            axis_nodes(dict(ax, **bad), "M")
+    with pytest.raises(ValueError, match="M nodes"):
+        axis_nodes({"M nodes": [1.0, 0.5, 2.0]}, "M")
 
 
 def test_evaluator_refuses_a_table_of_the_former_srr_axis(ev):

@@ -4,18 +4,19 @@ For one oil (eta0, alpha, Roelands/Barus, density model, tau0) and one reduced m
 the line-contact solution depends on three dimensionless numbers: Moes's load number
 M = W' U_sum^(-1/2), the speed number U = eta0 |u_e|/(E' R) (mean speed) and the
 slide-to-roll ratio SRR = |u_s|/|u_e| (the Eyring parameter eta0 u_s R/(tau0 b^2) follows
-from them and the oil). The table holds, on a grid piecewise uniform in ln M and ln U: the M
-cells over the piezoviscous-rigid transition and the first elastic cells (M 0.56-10,
-``M_REFINE``) are divided into four (there the load exponent runs from about 0.6 through
-negative values and back to the elastic 0.1-0.2 within one coarse cell), and the U cells above
-U 1.3e-12 (``U_REFINE``) into two (there the dip of the load exponent deepens with U and is
-sharp along ln U too). The lines of the added U nodes are solved over M 0.18-18
-(``U_REFINE_M_BAND``); outside it their cells are the Catmull-Rom interpolant of the coarse U
-nodes. Along SRR each U line has its own nodes, from 0 to the axis top S_top(U) (``srr_top``:
-200 sqrt(2) at low U, the sliding number U SRR 4e-10 sqrt(2) at high U, containing the box
-SRR <= 200, U SRR <= 4e-10), uniform in ln(1 + 80 SRR/S_top(U)) (``SRR_CLUSTER``): at high U
-an axis of the sliding number, fine near zero, where the Eyring thinning sets in and the load
-exponent has a bump within SRR 0-3. The fields:
+from them and the oil). The table holds, on a grid piecewise uniform in ln M and ln U (the
+nodes listed in its header): the M cells over the piezoviscous-rigid transition and the first
+elastic cells (M 0.56-10, ``M_REFINE``) are divided into four (there the load exponent runs
+from about 0.6 through negative values and back to the elastic 0.1-0.2 within one coarse
+cell), three nodes on the smooth rigid-isoviscous side are left out (``M_DROP``), and the U
+cells above U 1.3e-12 (``U_REFINE``) are divided into two (there the dip of the load exponent
+deepens with U and is sharp along ln U too). The lines of the added U nodes are solved over
+M 0.18-18 (``U_REFINE_M_BAND``); outside it their cells are the Catmull-Rom interpolant of the
+coarse U nodes. Along SRR each U line has its own nodes, from 0 to the axis top S_top(U)
+(``srr_top``: 200 sqrt(2) at low U, the sliding number U SRR 4e-10 sqrt(2) at high U,
+containing the box SRR <= 200, U SRR <= 4e-10), uniform in ln(1 + 80 SRR/S_top(U))
+(``SRR_CLUSTER``): at high U an axis of the sliding number, fine near zero, where the Eyring
+thinning sets in and the load exponent has a bump within SRR 0-3. The fields:
 
 - g = ln(h_c / h_c,Moes) (Moes's formula with this oil's L divides out most of the variation),
 - n = -d ln h_c / d ln w from the converged Newton system (the nodal slopes along ln M),
@@ -66,12 +67,12 @@ describe one curve: the interpolant no longer bends between nodes whose h_c and 
 difference quotient of their h_c, and the M mid-cells up to 13 % off).
 
 Measured against direct solves at random points inside the domain (``measure_error``; seeds 1
-and 7, 40 points each), h_c has a median error of 0.007-0.009 % and a worst of 0.39 and
+and 7, 40 points each), h_c has a median error of 0.012-0.019 % and a worst of 0.39 and
 0.19 %; the header of the committed table states its own check. Over the default 2000 r/min
 cycle the worst is 0.06 % (notebook 03). Between the nodes of one axis with the other two on
-nodes (``benchmarks/ehl_evaluator_midcells.py``, inside the domain) the worst is 0.45 %
-between the SRR nodes (568 points), 0.41 % between the M nodes (831) and 0.67 % between the U
-nodes (285).
+nodes (``benchmarks/ehl_evaluator_midcells.py``, inside the domain) the worst is 0.38 %
+between the SRR nodes (504 points), 0.41 % between the M nodes (750) and 0.41 % between the U
+nodes (252).
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
@@ -79,7 +80,7 @@ transition at M about 1-2.5, where h_c rises with load). The target, 1 % against
 solves, is met at the median everywhere and at most random points, not at the worst:
 
 - random points with |n| >= 0.1 (``measure_error``; seeds 1 and 7, 36 and 37 points): median
-  0.045 and 0.029 %, worst 0.85 and 3.9 %; n within 0.0050-0.0059 of the direct solve's
+  0.058 and 0.062 %, worst 0.85 and 3.9 %; n within 0.0050-0.0059 of the direct solve's
   (median 0.0002). Seed 7's worst two are in the deep transition at high U (M 1.2, U 4.1e-11,
   n -0.16: 3.9 %, where the solver's grid switches, see below) and next to the Hertz-pressure
   cap (M 60, U 2.9e-11, p_H 1.93 GPa, 2.1 %: the stencil reaches cells above the cap,
@@ -88,21 +89,24 @@ solves, is met at the median everywhere and at most random points, not at the wo
   SRR <= 200, U SRR <= 4e-10 instead (the previous table's coordinates; seeds 1, 7, 11, 3,
   140 points), the worst is 0.64 %.
 - between the nodes of one axis (``benchmarks/ehl_evaluator_midcells.py``, points with
-  |n| >= 0.1): along SRR (501 points) median 0.03 %, worst 1.5 %, none above 1 %; along M
-  (705) median 0.03 %, worst 7.7 % (M 42, U 6e-11, p_H 1.9 GPa, next to the cap) and 5.6 %
-  in the transition (M 1.24, U 2.3e-11, at the grid switch), 4 % of the points above 1 %;
-  along U (257) median 0.02 %, worst 8.0 % (M 1.54, U 2.9e-11), 4 % above 1 %. In the
+  |n| >= 0.1; M every fourth of the 29 nodes for the SRR and U audits): along SRR (427
+  points) median 0.04 %, 1 % of the points above 1 %, the worst at M 31.6 and U 2.3e-11 to
+  6e-11 (p_H 1.3-1.7 GPa: 5.8, 4.1 and 1.6 %); along M (624) median 0.05 %, worst
+  7.7 % (M 42, U 6e-11, p_H 1.9 GPa, next to the cap) and 5.6 % in the transition (M 1.24,
+  U 2.3e-11, at the grid switch), 4 % above 1 %; along U (214) median 0.03 %, worst 2.2 %
+  (M 31.6, U 4.7e-11), 2 % above 1 %, and at M 1.54, U 2.9e-11 (not among those M) 7.9 %. In
+  the
   transition at high U (M 1.2-1.7, U above 1e-11) n dips to -0.28 and comes back to 0 within
   one refined M cell; there the direct solve itself is not converged to 1 %: from 1025 to 2049
   nodes its n moves by 0.001-0.002 at n -0.16 to -0.23 and by 0.017 at n 0.
 - the 2000 r/min cycle (197 angles with |n| >= 0.1 on half-degree steps, against cold
-  solves): median 0.17 %, worst 1.36 % (M 1.6, the flank; ``benchmarks/ehl_koil_error_sources.py``
+  solves): median 0.18 %, worst 1.36 % (M 1.6, the flank; ``benchmarks/ehl_koil_error_sources.py``
   moves the worst angles onto table nodes: with M and U on nodes they are within 0.03-0.11 %).
 - the film states of the default case's simulated cycles
   (``benchmarks/ehl_evaluator_speeds.py``: 300, 1300, 2300, 3200 and 4000 r/min, 0.5 deg
-  steps, the EHL regime, direct solves at the same inputs): median per angle 0.02-0.35 %,
-  worst 1.8-4.8 % (M 1.5-2.6, the transition), 2-14 % of the angles with |n| >= 0.1 above
-  1 %; the regime median of K_oil within 1.8 % at four of the speeds and 6.8 % low at 1300
+  steps, the EHL regime, direct solves at the same inputs): median per angle 0.02-0.27 %,
+  worst 1.8-3.4 % (M 1.5-2.6, the transition), 2-11 % of the angles with |n| >= 0.1 above
+  1 %; the regime median of K_oil within 0.5 % at four of the speeds and 6.8 % low at 1300
   r/min (n 0.03 at the median angle); h_c within 0.07 %.
 - Part of the worst is where the solver switches grids: at Moes's Hertzian film 0.75 and 2.5
   (``solver.TRANSITION_H``) h_c steps by 0.5e-4 to 4e-4 between neighbouring cells solved on
@@ -120,12 +124,13 @@ previous table): seeds 1 and 7 worst 1.23 and 1.92 % on the box sampling (median
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: 105-120 CPU seconds of solves in four builds on this machine when
-it was idle (117 lines of 32 cells), 53-61 s wall on two cores, under the minute aimed at in
-three of the four (``benchmarks/ehl_build.py``; the same build's CPU time has varied by 15 %
-from one hour to the next on this machine): the SRR axis's lines all inside the domain (nine
-per U, where the former axis solved 107 of 117 lines, ten of them only for the stencils) and
-the M refinement up to 10 added a seventh to the 93-96 CPU seconds of the previous table. The
+it runs on two processes: 100-116 CPU seconds of solves in four builds on this machine when
+it was idle (117 lines of 29 cells), 51-59 s wall on two cores, under the minute aimed at
+(``benchmarks/ehl_build.py``; the same build's CPU time has varied by 15 % from one hour to
+the next on this machine): the SRR axis's lines all inside the domain (nine per U, where the
+former axis solved 107 of 117 lines, ten of them only for the stencils) and the M refinement
+up to 10 added about a seventh to the 93-96 CPU seconds of the previous table, and the three
+nodes left out took back about half of that. The
 sub-grid boundary costs about 40 % more per solve; the FFT film kernel (from 513 nodes) and the
 warm start of each cell from the previous cell's load tangent pay for it. When the machine is
 busy a build has taken two to three times as long. The header records the build's own.
@@ -150,6 +155,7 @@ import json
 import math
 import sys
 import time
+from bisect import bisect_right
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -180,6 +186,13 @@ U_REFINE = (U_RANGE[0] * (U_RANGE[1] / U_RANGE[0]) ** 0.5, U_RANGE[1], 2)
 # M_REFINE and two coarse M cells either side); elsewhere, where n varies smoothly along U,
 # their cells are the Catmull-Rom interpolant of the coarse U nodes (_fill_along_u)
 U_REFINE_M_BAND = (10**-0.75, 10**1.25)
+# nodes of the axes left out: on M, three where the film varies smoothly (the rigid-isoviscous
+# side, n from 1 to about 0.65, at M 0.018, 0.056 and 0.32, which leaves cells of a factor 3.2
+# below the refined segment): left in, they changed no worst error at random points or over
+# the 2000 r/min cycle and cost 3 s of the build. Dropping U 7.8e-14 instead raised K_oil's
+# worst at random points from 0.85 to 2.8 %
+M_DROP = (10**-1.75, 10**-1.25, 10**-0.5)
+U_DROP = ()
 SRR_RANGE = (0.0, 200.0, 9)
 # the sliding number U_s = eta0 |u_s|/(E' R) = U SRR that the table covers: twice the largest
 # the default case reaches over its region (1.8e-10: 4.6e-11 at 2000 r/min, times 2 for
@@ -316,16 +329,12 @@ class FilmEvaluator:
                 "rebuild it: python -m vtlib.ehl.evaluator build"
             )
         self._srr_k = float(ax["SRR cluster"])
-        self._x0 = [float(lnm[0]), float(lnu[0]), 0.0]
         self._n = [lnm.size, lnu.size, ax["SRR"][2]]
-        self._dx = [
-            (math.log(ax["M"][1]) - self._x0[0]) / (ax["M"][2] - 1),
-            (math.log(ax["U"][1]) - self._x0[1]) / (ax["U"][2] - 1),
-            math.log1p(self._srr_k) / (self._n[2] - 1),
-        ]
-        # the M and U coordinates have up to three uniform segments: coarse, refined, coarse
-        self._m_seg = _segments(lnm, ax, "M", self._dx[0])
-        self._u_seg = _segments(lnu, ax, "U", self._dx[1])
+        # the M and U coordinates from their nodes; SRR uniform in its coordinate
+        self._lnm = lnm.tolist()
+        self._lnu = lnu.tolist()
+        self._srr_dt = math.log1p(self._srr_k) / (self._n[2] - 1)
+        self._m_fit_from = _refine_end(lnm, ax, "M")
         self._m_width = np.diff(lnm).tolist()
         self._m_curv = _slope_difference_weights(lnm)
         self._u_stencil = [(m[1], m[3]) for m in _stencil_weights(lnu)]
@@ -353,7 +362,7 @@ class FilmEvaluator:
         slope = -t[1] - dln_moes[:, :, None]
         # above the refined M segment, the nodal g fitted to the nodal slopes
         # (_fit_to_slopes); the last refined node is held
-        self.g_fitted = _fit_to_slopes(t[0], slope, lnm, self._m_seg[3])
+        self.g_fitted = _fit_to_slopes(t[0], slope, lnm, self._m_fit_from)
         # the fields are even in u_s, so their slope along SRR is zero at SRR = 0: the layer
         # below it mirrors the first node above
         g = _pad(self.g_fitted, axes=(1, 2), even_low=(2,))
@@ -523,16 +532,16 @@ class FilmEvaluator:
         slide_clamped = srr > top
         if slide_clamped:
             srr = top
-        cm = _coordinate(math.log(M), self._x0[0], self._dx[0], self._m_seg)
+        cm = _coordinate(math.log(M), self._lnm)
         rigid = cm < 0.0
         M_eval = M
         if rigid:
-            M_eval = math.exp(self._x0[0])
+            M_eval = math.exp(self._lnm[0])
             flags.append("rigid-isoviscous")
         c = (
             max(cm, 0.0),
-            _coordinate(math.log(U), self._x0[1], self._dx[1], self._u_seg),
-            math.log1p(self._srr_k * srr / top) / self._dx[2],
+            _coordinate(math.log(U), self._lnu),
+            math.log1p(self._srr_k * srr / top) / self._srr_dt,
         )
         idx, frac, out = self._cells(c)
         g, dg = self._hermite_g(idx, frac)
@@ -619,8 +628,29 @@ def _hertz_pressure(M, U, ep):
 
 def axis_nodes(ax, key):
     """The nodes of table axis ``key`` ("M" or "U") of axes ``ax`` (the header's "axes"):
-    uniform in the log, with the cells between the two nodes of ``ax[key + " refine"]`` (if
-    given) divided into its count."""
+    ``ax[key + " nodes"]`` if given; else uniform in the log, with the cells between the two
+    nodes of ``ax[key + " refine"]`` (if given) divided into its count, and the nodes of
+    ``ax[key + " drop"]`` (if given) left out."""
+    given = ax.get(f"{key} nodes")
+    if given is not None:
+        a = np.asarray(given, dtype=float)
+        if a.ndim != 1 or a.size < 3 or not np.all(a > 0.0) or not np.all(np.diff(a) > 0.0):
+            raise ValueError(f"{key} nodes must be at least 3 ascending positive values")
+        return a
+    nodes = _refined_nodes(ax, key)
+    drop = ax.get(f"{key} drop") or ()
+    keep = np.ones(nodes.size, bool)
+    for v in drop:
+        hit = np.isclose(nodes, v, rtol=1e-6, atol=0.0)
+        if not hit.any() or hit[0] or hit[-1]:
+            raise ValueError(f"{key} drop {v!r} must name an inner node of the {key} axis")
+        keep &= ~hit
+    return nodes[keep]
+
+
+def _refined_nodes(ax, key):
+    """Nodes uniform in the log over ``ax[key]``, the cells between the two nodes of
+    ``ax[key + " refine"]`` (if given) divided into its count."""
     lo, hi, n = ax[key]
     c = np.linspace(math.log(lo), math.log(hi), int(n))
     ref = ax.get(f"{key} refine")
@@ -662,25 +692,20 @@ def m_nodes(ax):
     return axis_nodes(ax, "M")
 
 
-def _segments(ln_nodes, ax, key, coarse):
-    """(first refined log node, last, their indices, refined spacing) of a piecewise-uniform
-    axis: coarse, refined, coarse."""
+def _refine_end(ln_nodes, ax, key):
+    """Index of the node that ends the refined segment of axis ``key`` (the last node if
+    there is none)."""
     ref = ax.get(f"{key} refine")
-    last = ln_nodes.size - 1
-    k = 1 if ref is None else int(ref[2])
-    ia = last if ref is None else int(np.argmin(np.abs(ln_nodes - math.log(ref[0]))))
-    ib = last if ref is None else int(np.argmin(np.abs(ln_nodes - math.log(ref[1]))))
-    return (float(ln_nodes[ia]), float(ln_nodes[ib]), ia, ib, coarse / k)
+    if ref is None:
+        return ln_nodes.size - 1
+    return int(np.argmin(np.abs(ln_nodes - math.log(ref[1]))))
 
 
-def _coordinate(x, x0, coarse, seg):
-    """Fractional node index of log value ``x`` on a piecewise-uniform axis."""
-    ca, cb, ia, ib, fine = seg
-    if x <= ca:
-        return (x - x0) / coarse
-    if x <= cb:
-        return ia + (x - ca) / fine
-    return ib + (x - cb) / coarse
+def _coordinate(x, nodes):
+    """Fractional node index of log value ``x`` on the ascending log ``nodes`` (a list),
+    continued linearly beyond the end cells."""
+    i = min(max(bisect_right(nodes, x) - 1, 0), len(nodes) - 2)
+    return i + (x - nodes[i]) / (nodes[i + 1] - nodes[i])
 
 
 def _slope_difference_weights(ln_nodes):
@@ -856,19 +881,24 @@ def _build_line(args):
 
 def _fill_along_u(table, ln_u, coarse):
     """Fill the NaN cells of ``table`` (fields x M x U x SRR) on the U nodes outside
-    ``coarse`` (indices of a uniform sub-axis of ``ln_u``) with the padded Catmull-Rom
-    interpolant of the coarse nodes along ln U, in place."""
+    ``coarse`` (indices of a sub-axis of ``ln_u``, uniform around those nodes) with the padded
+    Catmull-Rom interpolant of the coarse nodes along ln U, in place."""
     if len(coarse) == ln_u.size:
         return
     lc = ln_u[coarse]
-    h = lc[1] - lc[0]
     padded = _pad(table[:, :, coarse, :], axes=(2,))
     for j in range(ln_u.size):
         if j in coarse:
             continue
-        x = (ln_u[j] - lc[0]) / h
-        i = min(int(x), len(coarse) - 2)
-        w = _catmull_rom(x - i)[0]
+        i = min(max(bisect_right(lc.tolist(), ln_u[j]) - 1, 0), len(coarse) - 2)
+        # the stencil's coarse nodes (one padded layer beyond each end) are uniform
+        h = lc[i + 1] - lc[i]
+        span = lc[max(i - 1, 0) : i + 3]
+        if not np.allclose(np.diff(span), h, rtol=1e-9, atol=0.0):
+            raise ValueError(
+                f"U node {math.exp(ln_u[j]):.3g} lies where the coarse U axis is not uniform"
+            )
+        w = _catmull_rom((ln_u[j] - lc[i]) / h)[0]
         est = sum(w[q] * padded[:, :, i + q, :] for q in range(4))
         hole = np.isnan(table[:, :, j, :])
         table[:, :, j, :][hole] = est[hole]
@@ -882,6 +912,8 @@ def build_table(
     u_range=U_RANGE,
     u_refine=U_REFINE,
     u_refine_m_band=U_REFINE_M_BAND,
+    m_drop=M_DROP,
+    u_drop=U_DROP,
     srr_range=SRR_RANGE,
     u_slide_max=U_SLIDE_MAX,
     srr_cluster=SRR_CLUSTER,
@@ -898,9 +930,17 @@ def build_table(
     ``progress``: a progress bar over the lines (tqdm, on stderr) and a summary when done."""
     ep = V.positive("e_prime", e_prime, "Pa")
     lub = lubricant
-    m_ax = {"M": list(m_range), "M refine": None if m_refine is None else list(m_refine)}
+    m_ax = {
+        "M": list(m_range),
+        "M refine": None if m_refine is None else list(m_refine),
+        "M drop": list(m_drop),
+    }
     Ms = m_nodes(m_ax)
-    u_ax = {"U": list(u_range), "U refine": None if u_refine is None else list(u_refine)}
+    u_ax = {
+        "U": list(u_range),
+        "U refine": None if u_refine is None else list(u_refine),
+        "U drop": list(u_drop),
+    }
     Us = axis_nodes(u_ax, "U")
     if u_slide_max is not None:
         u_slide_max = V.positive("u_slide_max", u_slide_max, "(sliding number eta0 u_s/(E' R))")
@@ -922,7 +962,7 @@ def build_table(
         key=lambda t: -(t[0] + t[1]),
     )
     # the U nodes of the coarse axis, and the M cells solved on the lines of the others
-    Uc = axis_nodes({"U": list(u_range)}, "U")
+    Uc = axis_nodes({"U": list(u_range), "U drop": list(u_drop)}, "U")
     coarse_u = [j for j, u in enumerate(Us) if np.any(np.isclose(Uc, u, rtol=1e-9, atol=0.0))]
     band = np.ones(Ms.size, bool)
     if u_refine_m_band is not None:
@@ -973,8 +1013,12 @@ def build_table(
         "axes": {
             "M": [m_range[0], m_range[1], m_range[2]],
             "M refine": m_ax["M refine"],
+            "M drop": m_ax["M drop"],
+            "M nodes": Ms.tolist(),
             "U": [u_range[0], u_range[1], u_range[2]],
             "U refine": u_ax["U refine"],
+            "U drop": u_ax["U drop"],
+            "U nodes": Us.tolist(),
             "U refine lines solved over M": None
             if u_refine_m_band is None
             else list(u_refine_m_band),
@@ -1101,9 +1145,11 @@ def error_statement(err):
         f"{err['dh_c_dw vs difference of own h_c, max abs error in n']:.1g} in n). Random "
         "points rarely land where n varies fastest: benchmarks/ehl_evaluator_midcells.py "
         "measures the evaluator between the nodes of each axis (for the default oil's table "
-        "K_oil is up to 8.0 % off between the U nodes and 5.6 % between the M nodes in the "
-        "piezoviscous-rigid transition at U of 1e-11 and above, 7.7 % between the M nodes "
-        "next to the cap, and up to 1.5 % between the SRR nodes; h_c is within 0.67 %)."
+        "K_oil is up to 7.9 % off between the U nodes and 5.6 % between the M nodes in the "
+        "piezoviscous-rigid transition at U of 1e-11 and above, 7.7 % between the M nodes next "
+        "to the cap and "
+        "up to 5.8 % between the SRR nodes at M 31.6 and high U (p_H 1.3-1.7 GPa); h_c is "
+        "within 0.41 %)."
     )
 
 
