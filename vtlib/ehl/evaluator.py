@@ -84,7 +84,7 @@ solves, is met at the median everywhere and at most random points, not at the wo
   (median 0.0002). Seed 7's worst two are in the deep transition at high U (M 1.2, U 4.1e-11,
   n -0.16: 3.9 %, where the solver's grid switches, see below) and next to the Hertz-pressure
   cap (M 60, U 2.9e-11, p_H 1.93 GPa, 2.1 %: the stencil reaches cells above the cap,
-  continued by extrapolation). The benchmark's seed 11 (19 points): median 0.01 %, worst
+  continued by extrapolation). The benchmark's seed 11 (19 points): median 0.02 %, worst
   0.38 %. Sampled uniformly in ln(1 + SRR) over the box
   SRR <= 200, U SRR <= 4e-10 instead (the previous table's coordinates; seeds 1, 7, 11, 3,
   140 points), the worst is 0.64 %.
