@@ -189,8 +189,9 @@ U_REFINE_M_BAND = (10**-0.75, 10**1.25)
 # nodes of the axes left out: on M, three where the film varies smoothly (the rigid-isoviscous
 # side, n from 1 to about 0.65, at M 0.018, 0.056 and 0.32, which leaves cells of a factor 3.2
 # below the refined segment): left in, they changed no worst error at random points or over
-# the 2000 r/min cycle and cost 3 s of the build. Dropping U 7.8e-14 instead raised K_oil's
-# worst at random points from 0.85 to 2.8 %
+# the 2000 r/min cycle and cost 6-10 s of the build (back to back: 50.7 s without them,
+# 60.2 and 56.7 s with). Dropping U 7.8e-14 instead raised K_oil's worst at random points
+# from 0.85 to 2.8 %
 M_DROP = (10**-1.75, 10**-1.25, 10**-0.5)
 U_DROP = ()
 SRR_RANGE = (0.0, 200.0, 9)
