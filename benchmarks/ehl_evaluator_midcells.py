@@ -37,6 +37,7 @@ from vtlib.ehl.evaluator import (  # noqa: E402
     _solve_point,
     axis_nodes,
     film_evaluator,
+    srr_coordinate,
     srr_nodes,
 )
 from vtlib.ehl.solver import EHLConvergenceError  # noqa: E402
@@ -62,9 +63,7 @@ def srr_midpoints(U):
 
 def srr_cell(U, srr):
     """The index of the SRR cell that holds ``srr`` on the table line at ``U``."""
-    k = AX["SRR cluster"]
-    t = math.log1p(k * srr / EV.srr_top(U)) / math.log1p(k) * (AX["SRR"][2] - 1)
-    return min(int(t), AX["SRR"][2] - 2)
+    return min(int(srr_coordinate(U, srr, AX)), AX["SRR"][2] - 2)
 
 
 def solve_points(points):

@@ -32,7 +32,13 @@ from vtlib import cam  # noqa: E402
 from vtlib._paths import data_path  # noqa: E402
 from vtlib.ehl import load_lubricant, solve_line_contact  # noqa: E402
 from vtlib.ehl.cycle import cycle  # noqa: E402
-from vtlib.ehl.evaluator import _solve_point, axis_nodes, film_evaluator, srr_nodes  # noqa: E402
+from vtlib.ehl.evaluator import (  # noqa: E402
+    _solve_point,
+    axis_nodes,
+    film_evaluator,
+    srr_coordinate,
+    srr_nodes,
+)
 
 E_PRIME = 206e9 / (1 - 0.3**2)
 LUB = load_lubricant()
@@ -101,10 +107,7 @@ def main(n_angles=6):
         return math.exp(y)
 
     def snap_srr(U, v):
-        s = srr_nodes(U, ax)
-        t = np.log1p(ax["SRR cluster"] * s / s[-1])
-        x = math.log1p(ax["SRR cluster"] * v / s[-1])
-        return float(s[int(np.argmin(np.abs(t - x)))])
+        return float(srr_nodes(U, ax)[round(srr_coordinate(U, v, ax))])
 
     print(f"3. K_oil error of the evaluator [%] at the {n_angles} worst angles, with coordinates")
     print("   moved to the nearest table node (a fresh direct solve at each moved point)")

@@ -235,7 +235,7 @@ def test_u_refine_cells_outside_the_m_band_are_filled_along_u():
 
 
 def test_srr_axis_top_contains_the_box_and_follows_the_sliding_bound():
-    from vtlib.ehl.evaluator import build_table, srr_nodes, srr_top
+    from vtlib.ehl.evaluator import build_table, srr_coordinate, srr_nodes, srr_top
 
     ax = {"SRR": [0.0, 200.0, 9], "sliding number U SRR max": 4e-10, "SRR cluster": 80.0}
     U = np.geomspace(1e-15, 1e-8, 300)
@@ -252,6 +252,7 @@ def test_srr_axis_top_contains_the_box_and_follows_the_sliding_bound():
     t = np.log1p(80.0 * s / srr_top(2.7e-11, ax))
     assert s[0] == 0.0 and s[-1] == pytest.approx(srr_top(2.7e-11, ax), rel=1e-12)
     assert np.allclose(np.diff(t), math.log(81.0) / 8)
+    assert [srr_coordinate(2.7e-11, v, ax) for v in s] == pytest.approx(range(9), abs=1e-12)
     # at high U the first nodes resolve the load exponent's bump along SRR (0.5 to 3)
     assert s[1] < 0.2 and np.sum(s < 3.0) >= 4
     assert srr_top(1e-12, {"SRR": [0.0, 200.0, 9], "sliding number U SRR max": None}) == 200.0

@@ -688,6 +688,13 @@ def srr_nodes(U, ax):
     return np.expm1(t) * (srr_top(U, ax) / k)
 
 
+def srr_coordinate(U, srr, ax):
+    """The fractional SRR node index of ``srr`` on the table line at speed number ``U``
+    (:func:`srr_nodes` at the integers)."""
+    k = ax["SRR cluster"]
+    return math.log1p(k * srr / srr_top(U, ax)) / math.log1p(k) * (int(ax["SRR"][2]) - 1)
+
+
 def m_nodes(ax):
     """The M nodes of table axes ``ax`` (:func:`axis_nodes`)."""
     return axis_nodes(ax, "M")
@@ -887,11 +894,12 @@ def _fill_along_u(table, ln_u, coarse):
     if len(coarse) == ln_u.size:
         return
     lc = ln_u[coarse]
+    nodes = lc.tolist()
     padded = _pad(table[:, :, coarse, :], axes=(2,))
     for j in range(ln_u.size):
         if j in coarse:
             continue
-        i = min(max(bisect_right(lc.tolist(), ln_u[j]) - 1, 0), len(coarse) - 2)
+        i = min(max(bisect_right(nodes, ln_u[j]) - 1, 0), len(coarse) - 2)
         # the stencil's coarse nodes (one padded layer beyond each end) are uniform
         h = lc[i + 1] - lc[i]
         span = lc[max(i - 1, 0) : i + 3]
