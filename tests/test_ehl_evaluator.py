@@ -166,6 +166,45 @@ def test_quintic_along_m_reproduces_a_cubic_in_ln_m(ev):
         assert dg == pytest.approx(fp(x), abs=1e-10)
 
 
+def test_c3_curvatures_make_the_quintic_c3_and_stay_local(ev):
+    from vtlib.ehl.evaluator import _c3_curvatures, axis_nodes
+
+    # on the table's non-uniform M axis, random nodal values and slopes: the quintic Hermite
+    # of each cell with the returned curvatures has one third derivative at every interior
+    # node (both cells' formulas), and a change of one node's value moves the curvature
+    # three nodes away by under 1/50 of its own (0.41 next door, then a factor of
+    # 3 - 2 sqrt(2) per node on a uniform stretch)
+    x = np.log(axis_nodes(ev.header["axes"], "M"))
+    rng = np.random.default_rng(3)
+    g = rng.normal(size=(x.size, 2, 3)) * 0.01
+    s = rng.normal(size=(x.size, 2, 3)) * 0.1
+    q = _c3_curvatures(g, s, x)
+    h = np.diff(x)[:, None, None]
+
+    def third(i, end):  # third derivative of cell i at t = 0 or 1
+        d = 60.0 * (g[i + 1] - g[i])
+        if end == 0:
+            num = d - h[i] * (36 * s[i] + 24 * s[i + 1]) - h[i] ** 2 * (9 * q[i] - 3 * q[i + 1])
+        else:
+            num = d - h[i] * (24 * s[i] + 36 * s[i + 1]) - h[i] ** 2 * (3 * q[i] - 9 * q[i + 1])
+        return num / h[i] ** 3
+
+    for i in range(1, x.size - 1):
+        left, right = third(i - 1, 1), third(i, 0)
+        assert np.allclose(left, right, rtol=1e-9, atol=1e-9 * np.abs(left).max())
+    k = x.size // 2
+    g2 = g.copy()
+    g2[k] += 1e-3
+    dq = np.abs(_c3_curvatures(g2, s, x) - q)[:, 0, 0]
+    assert dq[k + 3] < dq[k] / 50 and dq[k - 3] < dq[k] / 50
+    assert dq[k + 2] / dq[k + 1] == pytest.approx(3 - 2 * math.sqrt(2), rel=1e-3)
+    # a line with a missing cell keeps the three-point curvatures, the others are unchanged
+    g3 = g.copy()
+    g3[4, 1, 2] = np.nan
+    q3 = _c3_curvatures(g3, s, x)
+    assert np.array_equal(q3[:, 0], q[:, 0]) and np.isfinite(q3[:, 1, 2]).all()
+
+
 def test_fit_to_slopes_takes_out_scatter_of_the_values(ev):
     from vtlib.ehl.evaluator import FIT_SIGMA_G, _fit_to_slopes, axis_nodes
 
@@ -281,6 +320,33 @@ def test_srr_axis_top_contains_the_box_and_follows_the_sliding_bound():
     for kw, name in (({"u_slide_max": -1.0}, "u_slide_max"), ({"srr_cluster": 0.0}, "srr")):
         with pytest.raises(ValueError, match=name):
             build_table(lub, E_PRIME, **kw)
+
+
+def test_first_cell_above_the_cap_is_solved_the_next_extended():
+    from vtlib.ehl.evaluator import (
+        P_CAP,
+        TABLE_NODES,
+        _build_line,
+        _dln_moes,
+        _hertz_pressure,
+    )
+
+    # along a line at U 6e-11 the Hertz pressure passes the cap between M 31.6 and 56.2: the
+    # first cell above it is the direct solve there (so that the stencils below the cap reach
+    # a solved cell), the one after continues it (g linear in ln M with its slope, the other
+    # fields repeated)
+    lub = ehl.load_lubricant()
+    u, Ms = 6e-11, np.array([31.6, 56.2, 100.0])
+    p = [_hertz_pressure(m, u, E_PRIME) for m in Ms]
+    assert p[0] < P_CAP < p[1] < p[2]
+    vals, _, failed, _, _ = _build_line((Ms, u, 0.0, lub, E_PRIME, TABLE_NODES, np.ones(3, bool)))
+    assert not failed
+    r, (w, R, ue, _) = _solve_point(Ms[1], u, 0.0, lub, E_PRIME)
+    assert vals[1, 1] == pytest.approx(-r.dh_c_dw * w / r.h_c, abs=1e-6)
+    assert np.array_equal(vals[1:, 2], vals[1:, 1])
+    L = lub.alpha * E_PRIME * (2.0 * u) ** 0.25
+    slope = -vals[1, 1] - _dln_moes(Ms[1], L)
+    assert vals[0, 2] == pytest.approx(vals[0, 1] + slope * math.log(Ms[2] / Ms[1]), abs=1e-12)
 
 
 def test_axis_nodes_refine_drop_and_explicit_lists(ev):

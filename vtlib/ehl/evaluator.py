@@ -23,9 +23,12 @@ thinning sets in and the load exponent has a bump within SRR 0-3. The fields:
 - ln(h_min / h_c), ln(p_max / p_H), and the traction coefficient T/w.
 
 Interpolation: g by quintic Hermite along ln M with the nodal slopes
-dg/d ln M = -n - d ln H_Moes/d ln M from the stored n and the nodal curvatures from
-three-point differences of those slopes (C2 along M; over the 2000 r/min cycle this halves the
-cubic Hermite's K_oil error where n dips fastest), by cubic Hermite along ln U with
+dg/d ln M = -n - d ln H_Moes/d ln M from the stored n and the nodal curvatures that make the
+quintic C3 along M (``_c3_curvatures``: against the three-point differences of the slopes they
+take the worst K_oil error between the table's M nodes on a U 3.7e-11 line through the deep
+transition from 6.3 to 3.3 %, and the worst over the 2000 r/min cycle from 1.37 to 0.92 %;
+against the cubic Hermite, the quintic's C2 curvatures had halved it), by cubic Hermite along
+ln U with
 three-point (non-uniform central) slopes, Catmull-Rom where the spacing is uniform, and
 Catmull-Rom along the SRR coordinate (C1; the U faces and the high SRR face are padded by one
 quadratically extrapolated layer, so edge cells use second-order one-sided slopes; at SRR = 0
@@ -67,70 +70,71 @@ describe one curve: the interpolant no longer bends between nodes whose h_c and 
 difference quotient of their h_c, and the M mid-cells up to 13 % off).
 
 Measured against direct solves at random points inside the domain (``measure_error``; seeds 1
-and 7, 40 points each), h_c has a median error of 0.012-0.019 % and a worst of 0.39 and
-0.19 %; the header of the committed table states its own check. Over the default 2000 r/min
+and 7, 40 points each), h_c has a median error of 0.009-0.019 % and a worst of 0.39 and
+0.24 %; the header of the committed table states its own check. Over the default 2000 r/min
 cycle the worst is 0.06 % (notebook 03). Between the nodes of one axis with the other two on
 nodes (``benchmarks/ehl_evaluator_midcells.py``, inside the domain) the worst is 0.38 %
-between the SRR nodes (504 points), 0.41 % between the M nodes (750) and 0.41 % between the U
+between the SRR nodes (504 points), 0.28 % between the M nodes (750) and 0.41 % between the U
 nodes (252).
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
 transition at M about 1-2.5, where h_c rises with load). The target, 1 % against direct
-solves, is met at the median everywhere and at most random points, not at the worst:
+solves, is met at the median everywhere and at most points, not at the worst:
 
 - random points with |n| >= 0.1 (``measure_error``; seeds 1 and 7, 36 and 37 points): median
-  0.058 and 0.062 %, worst 0.85 and 3.9 %; n within 0.0050-0.0059 of the direct solve's
-  (median 0.0002). Seed 7's worst two are in the deep transition at high U (M 1.2, U 4.1e-11,
-  n -0.16: 3.9 %, where the solver's grid switches, see below) and next to the Hertz-pressure
-  cap (M 60, U 2.9e-11, p_H 1.93 GPa, 2.1 %: the stencil reaches cells above the cap,
-  continued by extrapolation). The benchmark's seed 11 (19 points): median 0.02 %, worst
-  0.38 %. Sampled uniformly in ln(1 + SRR) over the box
-  SRR <= 200, U SRR <= 4e-10 instead (the previous table's coordinates; seeds 1, 7, 11, 3,
-  140 points), the worst is 0.64 %.
+  0.036 % for both, worst 0.90 and 2.6 %; n within 0.0044-0.0049 of the direct solve's
+  (median 0.0002). The benchmark's seed 11 (19 points): median 0.02 %, worst 0.38 %. Sampled
+  uniformly in ln(1 + SRR) over the box SRR <= 200, U SRR <= 4e-10 instead (seeds 1, 7, 11,
+  3, 140 points), the worst is 0.74 %.
 - between the nodes of one axis (``benchmarks/ehl_evaluator_midcells.py``, points with
   |n| >= 0.1; M every fourth of the 29 nodes for the SRR and U audits): along SRR (427
   points) median 0.04 %, 1 % of the points above 1 %, the worst at M 31.6 and U 2.3e-11 to
-  6e-11 (p_H 1.3-1.7 GPa: 5.8, 4.1 and 1.6 %); along M (624) median 0.05 %, worst
-  7.7 % (M 42, U 6e-11, p_H 1.9 GPa, next to the cap) and 5.6 % in the transition (M 1.24,
-  U 2.3e-11, at the grid switch), 4 % above 1 %; along U (214) median 0.03 %, worst 2.2 %
-  (M 31.6, U 4.7e-11), 2 % above 1 %, and at M 1.54, U 2.9e-11 (not among those M) 7.9 %. In
-  the
-  transition at high U (M 1.2-1.7, U above 1e-11) n dips to -0.28 and comes back to 0 within
-  one refined M cell; there the direct solve itself is not converged to 1 %: from 1025 to 2049
-  nodes its n moves by 0.001-0.002 at n -0.16 to -0.23 and by 0.017 at n 0.
+  6e-11 (p_H 1.3-1.7 GPa: 5.8, 4.1 and 1.6 %); along M (624) median 0.02 %, worst 4.0 % in
+  the transition (M 1.24, U 2.3e-11), 4 % above 1 %; along U (214) median 0.03 %, worst 2.2 %
+  (M 31.6, U 4.7e-11), 2 % above 1 %.
 - the 2000 r/min cycle (197 angles with |n| >= 0.1 on half-degree steps, against cold
-  solves): median 0.18 %, worst 1.36 % (M 1.6, the flank; ``benchmarks/ehl_koil_error_sources.py``
-  moves the worst angles onto table nodes: with M and U on nodes they are within 0.03-0.11 %).
+  solves): median 0.13 %, worst 0.92 % (``benchmarks/ehl_koil_error_sources.py`` moves the
+  worst angles onto table nodes: with M and U on nodes they are within 0.05-0.31 %).
 - the film states of the default case's simulated cycles
   (``benchmarks/ehl_evaluator_speeds.py``: 300, 1300, 2300, 3200 and 4000 r/min, 0.5 deg
-  steps, the EHL regime, direct solves at the same inputs): median per angle 0.02-0.27 %,
-  worst 1.8-3.4 % (M 1.5-2.6, the transition), 2-11 % of the angles with |n| >= 0.1 above
-  1 %; the regime median of K_oil within 0.5 % at four of the speeds and 6.8 % low at 1300
+  steps, the EHL regime, direct solves at the same inputs): median per angle 0.02-0.26 %,
+  worst 0.92-3.7 % (M 1.5-2.5, the transition), 0-8 % of the angles with |n| >= 0.1 above
+  1 %; the regime median of K_oil within 0.7 % at four of the speeds and 5.8 % low at 1300
   r/min (n 0.03 at the median angle); h_c within 0.07 %.
-- Part of the worst is where the solver switches grids: at Moes's Hertzian film 0.75 and 2.5
-  (``solver.TRANSITION_H``) h_c steps by 0.5e-4 to 4e-4 between neighbouring cells solved on
-  the two grids, and the interpolant bends across the step (M 2.5-2.9 at U 1e-12: 3.4 % at
-  300 r/min; M 1.2 at U 4.1e-11: 3.9 %). Tried: an upper switch at H 4 halves the step there
-  (seed 7's worst 2.05 %), and solving the cells near each end on both grids and blending
-  their films removes it (1.75 % there; what is left is the interpolation along M); each cost
-  about a tenth more build time (5 s), which the build's minute did not leave.
-
-Before the SRR coordinate of each U line (uniform in ln(1 + SRR) at every U, up to 200,
-lines beyond the sliding bound extrapolated) and with the M refinement ending at 5.6 (the
-previous table): seeds 1 and 7 worst 1.23 and 1.92 % on the box sampling (median
-0.054-0.063 %), SRR mid-cells worst 6.3 % (4 % above 1 %), the 2000 r/min cycle median
-0.27 %, the simulated cycles median 0.05-0.54 %, worst 1.8-4.9 %.
+- Part of the worst is the direct solve's own error (``benchmarks/ehl_reference_convergence.py``
+  solves the worst points again on the doubled grid). In the deep transition at high U
+  (M 1.2-1.7, U above 1e-11, where n dips to -0.28 and comes back to 0 within one refined M
+  cell) and in thin films at high U (M 30-60, p_H 1.7-1.9 GPa) the auto grid's n is up to 7 %
+  from the doubled grid's: at M 31.6, U 6e-11, SRR 1.28 and 4.07, 7.4 and 4.0 %, where the
+  evaluator is 3.1 and 1.7 % from the doubled grid; at M 1.54, U 2.9e-11, SRR 0 (7.9 % between
+  the U nodes before) 6.9 %, the evaluator 1.2 %; seed 7's worst (M 60, U 2.9e-11, 2.6 %)
+  1.7 %, the evaluator 0.6 %. Where the direct solve is converged (to 0.4 %), the evaluator
+  is still 2.6-4 % off at the worst points, all in the transition (M 1.2-1.6 at U 1.1e-11 to
+  4.1e-11, M 2.5 at U 1.2e-12): the load exponent's turn there is narrower than the refined
+  M cells resolve.
+- The quintic's C3 curvatures (``_c3_curvatures``) took seed 7's worst from 3.9 to 2.6 %, the
+  M mid-cells' from 7.7 to 4.0 % and the cycle's from 1.37 to 0.92 %, against the three-point
+  differences of the slopes; the first cell above the cap solved took the M mid-cells next to
+  the cap from 7.7 to 1.9 %. Tried and not kept: levelling the cells on the solver's
+  transition grid (``solver.TRANSITION_H``) with their neighbours' grid (each end solved
+  again on the coarser pair, the run moved by the line through the two steps): the steps of
+  1e-4 to 5e-4 in h_c are not what bends the interpolant there (seed 7's worst rose to 5.7 %);
+  M nodes halving the transition cells (tried on single lines of U 1.3e-12 to 6e-11, not
+  built): better at most points between them, worse next to the grid switch (7.9 % at
+  M 1.2, U 3.7e-11), and by their count some 5 s more build.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: 100-116 CPU seconds of solves in four builds on this machine when
-it was idle (117 lines of 29 cells), 51-59 s wall on two cores, under the minute aimed at
-(``benchmarks/ehl_build.py``; the same build's CPU time has varied by 15 % from one hour to
-the next on this machine): the SRR axis's lines all inside the domain (nine per U, where the
-former axis solved 107 of 117 lines, ten of them only for the stencils) and the M refinement
-up to 10 added about a seventh to the 93-96 CPU seconds of the previous table, and the three
-nodes left out took back about half of that. The
+it runs on two processes: 103-109 CPU seconds of solves in three builds on this machine when
+it was idle (117 lines of 29 cells, 3168 of them solved), 52-55 s wall on two cores, under
+the minute aimed at (``benchmarks/ehl_build.py``; the same build's CPU time has varied by
+15 % from one hour to the next on this machine): the SRR axis's lines all inside the domain
+(nine per U, where the former axis solved 107 of 117 lines, ten of them only for the
+stencils) and the M refinement up to 10 added about a seventh to the 93-96 CPU seconds of the
+previous table, the three nodes left out took back about half of that, and the first cells
+above the cap added 3 %. The C3 curvatures cost nothing at the build (the evaluator computes
+them when it loads the table). The
 sub-grid boundary costs about 40 % more per solve; the FFT film kernel (from 513 nodes) and the
 warm start of each cell from the previous cell's load tangent pay for it. When the machine is
 busy a build has taken two to three times as long. The header records the build's own.
@@ -216,9 +220,12 @@ U_SLIDE_MAX = 4.0e-10
 # every U put two nodes on that bump at high U (up to 1.9 % of K_oil at random points), and
 # lines beyond the sliding bound were solved only for the stencils
 SRR_CLUSTER = 80.0
-# cells whose Hertz pressure exceeds this are not solved (the default case reaches 0.9 GPa):
-# they continue the last solved cell along M (g linearly in ln M); evaluate() flags them
-# "clamped"
+# the domain's Hertz pressure (the default case reaches 0.9 GPa); evaluate() flags states
+# above it "clamped". Along each table line the first cell above it is solved, so that the
+# stencils of the cells below it reach a solved cell (with that cell extended instead, K_oil
+# was 7.7 % off between the M nodes at M 42, U 6e-11, p_H 1.9 GPa, and 1.2 % at a random point
+# at 1.7 GPa); the cells beyond it continue the last solved one along M (g linearly in ln M).
+# It solves 90 cells more, about 3 % of the build
 P_CAP = 2.0e9
 # above the refined M segment (M 10-100, four cells of a factor 1.78 each, the elastic
 # regime where n varies slowly, 0.13-0.19) the evaluator fits the nodal g to the integrals of
@@ -233,7 +240,7 @@ FALLBACK_NODES = 2049
 TABLE_NODES = "auto"  # the solver's grid choice, with Richardson extrapolation
 INTERPOLATION = (
     "log_hc_ratio: quintic Hermite along ln M (nodal slopes from n_c, the Newton system's "
-    "load exponent; nodal curvatures from their three-point differences) x cubic Hermite "
+    "load exponent; nodal curvatures making the quintic C3 along ln M) x cubic Hermite "
     "along ln U (three-point slopes; Catmull-Rom where uniform) x Catmull-Rom along the SRR "
     "coordinate ln(1 + k SRR / S_top(U)) (zero slope at SRR = 0: the padding layer mirrors "
     "the first SRR node); above the "
@@ -337,7 +344,6 @@ class FilmEvaluator:
         self._srr_dt = math.log1p(self._srr_k) / (self._n[2] - 1)
         self._m_fit_from = _refine_end(lnm, ax, "M")
         self._m_width = np.diff(lnm).tolist()
-        self._m_curv = _slope_difference_weights(lnm)
         self._u_stencil = [(m[1], m[3]) for m in _stencil_weights(lnu)]
         t = np.asarray(table, dtype=float)
         if t.shape != (len(FIELDS), *self._n) or min(self._n) < 3:
@@ -369,6 +375,9 @@ class FilmEvaluator:
         g = _pad(self.g_fitted, axes=(1, 2), even_low=(2,))
         self._g = g.ravel().tolist()
         self._sg = _pad(slope, axes=(1, 2), even_low=(2,)).ravel().tolist()
+        # the nodal curvatures of g along ln M that make the quintic C3 (_c3_curvatures)
+        curv = _c3_curvatures(self.g_fitted, slope, lnm)
+        self._qg = _pad(curv, axes=(1, 2), even_low=(2,)).ravel().tolist()
         self._c1 = g.shape[2]
         self._c0 = g.shape[1] * g.shape[2]
         self._eta0 = lub.eta0
@@ -433,8 +442,8 @@ class FilmEvaluator:
 
     def _hermite_g(self, idx, frac):
         """g and dg/d ln M: quintic Hermite along M with the nodal values, the nodal slopes
-        from the Newton system's load exponent and the nodal curvatures from three-point
-        differences of those slopes; along U the cubic Hermite of three-point slopes
+        from the Newton system's load exponent and the nodal curvatures that make it C3
+        (:func:`_c3_curvatures`); along U the cubic Hermite of three-point slopes
         (Catmull-Rom where the spacing is uniform), Catmull-Rom along SRR (both padded)."""
         u = frac[1]
         u2 = u * u
@@ -450,35 +459,22 @@ class FilmEvaluator:
         )
         w0, w1, w2, w3 = _catmull_rom(frac[2])[0]
         c0, c1 = self._c0, self._c1
-        g, sg = self._g, self._sg
+        g, sg, qg = self._g, self._sg, self._qg
         i0 = idx[0]
-        k0, k1 = self._m_curv[i0], self._m_curv[i0 + 1]
-        # the slope along the M rows the two nodes' curvatures need, g on the cell's two,
-        # at this (U, SRR)
-        lo = k0[0][0]
-        base = idx[1] * c1 + idx[2]
-        ss = []
-        for i in range(lo, k1[-1][0] + 1):
-            row = i * c0 + base
-            sv = 0.0
-            for q in range(4):
-                k = row + q * c1
-                sv += b[q] * (w0 * sg[k] + w1 * sg[k + 1] + w2 * sg[k + 2] + w3 * sg[k + 3])
-            ss.append(sv)
-        g0 = g1 = 0.0
-        r0 = i0 * c0 + base
+        # g, its slope and its curvature on the cell's two M rows at this (U, SRR)
+        g0 = g1 = s0 = s1 = q0 = q1 = 0.0
+        r0 = i0 * c0 + idx[1] * c1 + idx[2]
         for q in range(4):
             k = r0 + q * c1
-            g0 += b[q] * (w0 * g[k] + w1 * g[k + 1] + w2 * g[k + 2] + w3 * g[k + 3])
+            bq = b[q]
+            g0 += bq * (w0 * g[k] + w1 * g[k + 1] + w2 * g[k + 2] + w3 * g[k + 3])
+            s0 += bq * (w0 * sg[k] + w1 * sg[k + 1] + w2 * sg[k + 2] + w3 * sg[k + 3])
+            q0 += bq * (w0 * qg[k] + w1 * qg[k + 1] + w2 * qg[k + 2] + w3 * qg[k + 3])
             k += c0
-            g1 += b[q] * (w0 * g[k] + w1 * g[k + 1] + w2 * g[k + 2] + w3 * g[k + 3])
+            g1 += bq * (w0 * g[k] + w1 * g[k + 1] + w2 * g[k + 2] + w3 * g[k + 3])
+            s1 += bq * (w0 * sg[k] + w1 * sg[k + 1] + w2 * sg[k + 2] + w3 * sg[k + 3])
+            q1 += bq * (w0 * qg[k] + w1 * qg[k + 1] + w2 * qg[k + 2] + w3 * qg[k + 3])
         width = self._m_width[i0]
-        s0, s1 = ss[i0 - lo], ss[i0 + 1 - lo]
-        q0 = q1 = 0.0
-        for j, c in k0:
-            q0 += c * ss[j - lo]
-        for j, c in k1:
-            q1 += c * ss[j - lo]
         q0 *= width * width
         q1 *= width * width
         s0 *= width
@@ -746,7 +742,8 @@ def _fit_to_slopes(g, slope, ln_nodes, first, sigma_g=FIT_SIGMA_G, sigma_n=FIT_S
     squares of the departures from the cells' g (standard deviation ``sigma_g``) and of the
     differences of successive nodes from the integral of the slope over the cell
     (``sigma_n`` times the cell width), where the slope is the cubic Hermite of the nodal
-    slopes and of their three-point curvatures (the quintic's), whose integral over a cell of
+    slopes and of their three-point curvatures (the C3 curvatures of the evaluator's quintic
+    depend on the fitted g themselves), whose integral over a cell of
     width h is h (s_0 + s_1)/2 + h^2 (c_0 - c_1)/12. Node ``first`` and those before it are
     held. g that is consistent with its slopes (a quintic's own nodal data) is returned
     unchanged."""
@@ -783,6 +780,55 @@ def _fit_to_slopes(g, slope, ln_nodes, first, sigma_g=FIT_SIGMA_G, sigma_n=FIT_S
     out[first:][:, ok] = fit[:, ok]
     out[first] = g[first]
     return out
+
+
+def _c3_curvatures(g, slope, ln_nodes):
+    """Nodal second derivatives along axis 0 (ln M) of the piecewise quintic Hermite of
+    nodal values ``g`` and slopes ``slope`` that make it C3: at each interior node the third
+    derivatives of its two cells agree (a tridiagonal system, diagonally dominant by a factor
+    of three: a node's data move its neighbours' curvatures by 0.41 of its own, and the
+    influence falls by 3 - 2 sqrt(2), about sixfold, per further node). The end nodes take
+    the three-point difference of the slopes. Exact for the data of a cubic g (whose
+    curvature the end differences give exactly); where the load exponent turns within a few
+    cells (the deep piezoviscous-rigid transition) it follows the turn better than the
+    three-point curvatures (module docstring)."""
+    from scipy.linalg import solve_banded
+
+    x = np.asarray(ln_nodes, dtype=float)
+    g = np.asarray(g, dtype=float)
+    s = np.asarray(slope, dtype=float)
+    n = x.size
+    ends = np.zeros((2,) + s.shape[1:])
+    for e, i in enumerate((0, n - 1)):
+        for j, c in _slope_difference_weights(x)[i]:
+            ends[e] += c * s[j]
+    if n < 3:
+        return np.stack([ends[0], ends[1]])[:n]
+    h = np.diff(x)
+    hl, hr = h[:-1, None, None], h[1:, None, None]
+    # the cell's third derivative at its ends, from (g0, g1, s0, s1, q0, q1) on width h:
+    # at t = 0: (60 (g1 - g0) - h (36 s0 + 24 s1) - h^2 (9 q0 - 3 q1)) / h^3,
+    # at t = 1: (60 (g1 - g0) - h (24 s0 + 36 s1) - h^2 (3 q0 - 9 q1)) / h^3
+    rhs = (60.0 * (g[2:] - g[1:-1]) - hr * (36.0 * s[1:-1] + 24.0 * s[2:])) / hr**3 - (
+        60.0 * (g[1:-1] - g[:-2]) - hl * (24.0 * s[:-2] + 36.0 * s[1:-1])
+    ) / hl**3
+    ab = np.zeros((3, n))
+    ab[1, 0] = ab[1, -1] = 1.0
+    ab[1, 1:-1] = 9.0 / h[:-1] + 9.0 / h[1:]
+    ab[0, 2:] = -3.0 / h[1:]  # q_(i+1) in row i
+    ab[2, :-2] = -3.0 / h[:-1]  # q_(i-1) in row i
+    full = np.concatenate([ends[:1], rhs, ends[1:]])
+    flat = full.reshape(n, -1)
+    out = np.full_like(flat, np.nan)
+    ok = np.isfinite(flat).all(axis=0)  # a line with a missing cell: its own differences
+    out[:, ok] = solve_banded((1, 1), ab, flat[:, ok])
+    if not ok.all():
+        three = np.zeros_like(s)
+        for i, pairs in enumerate(_slope_difference_weights(x)):
+            for j, c in pairs:
+                three[i] += c * s[j]
+        out[:, ~ok] = three.reshape(n, -1)[:, ~ok]
+    return out.reshape(full.shape)
 
 
 def _stencil_weights(ln_nodes):
@@ -833,11 +879,11 @@ def _solve_point(M, U, srr, lub, ep, R=0.02, n_nodes=TABLE_NODES, previous=None)
 def _build_line(args):
     """One table line along M at fixed (U, SRR), warm-started from the previous M.
 
-    Cells above P_CAP (and cells that do not converge) continue the last solved one: the
-    other fields are repeated, g is extended linearly in ln M with its slope there, so the
-    cubic interpolant stays smooth up to the cap. Only the cells where ``solve`` is true are
-    solved, the others left NaN. Returns (values (n_fields, n_M), cells solved on the
-    fallback grid, cells not converged, CPU seconds, grid sizes used).
+    The cells after the first one above P_CAP (and cells that do not converge) continue the
+    last solved one: the other fields are repeated, g is extended linearly in ln M with its
+    slope there, so the interpolant stays smooth beyond the cap. Only the cells where
+    ``solve`` is true are solved, the others left NaN. Returns (values (n_fields, n_M),
+    cells solved on the fallback grid, cells not converged, CPU seconds, grid sizes used).
     """
     Ms, U, srr, lub, ep, n_nodes, solve = args
     grids = []
@@ -856,7 +902,7 @@ def _build_line(args):
         if not solve[i]:  # left NaN: filled along U by build_table
             prev = None
             continue
-        if i > 0 and solve[i - 1] and _hertz_pressure(M, U, ep) > P_CAP:
+        if i > 0 and solve[i - 1] and _hertz_pressure(Ms[i - 1], U, ep) > P_CAP:
             extend(i)
             continue
         try:
@@ -1080,7 +1126,7 @@ def measure_error(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
     rng = np.random.default_rng(seed)
     ax = ev.header["axes"]
     lub, ep = ev.lubricant, ev.e_prime
-    e_hc, e_k, e_n, e_fd, worst, e_low = [], [], [], [], None, []
+    e_hc, e_k, e_n, e_fd, worst, e_low, k_pts = [], [], [], [], None, [], []
     skipped = 0
     while len(e_hc) < n_points:
         M = math.exp(rng.uniform(math.log(ax["M"][0]), math.log(ax["M"][1])))
@@ -1110,6 +1156,17 @@ def measure_error(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
             e_low.append(e)
         if abs(n_direct) >= 0.1:
             e_k.append(abs(r.dh_c_dw / s.dh_c_dw - 1))
+            k_pts.append(
+                {
+                    "M": M,
+                    "U": U,
+                    "SRR": srr,
+                    "p_H [Pa]": _hertz_pressure(M, U, ep),
+                    "n direct": n_direct,
+                    "n evaluator": -s.dh_c_dw * w / s.h_c,
+                    "K_oil error": e_k[-1],
+                }
+            )
         d = 1e-4 * w
         fd = (ev.evaluate(w + d, R, u, us).h_c - ev.evaluate(w - d, R, u, us).h_c) / (2 * d)
         e_fd.append(abs(fd - s.dh_c_dw) / abs(s.h_c / w))
@@ -1124,6 +1181,7 @@ def measure_error(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
         "K_oil max (|n| >= 0.1)": float(np.max(e_k)),
         "K_oil median (|n| >= 0.1)": float(np.median(e_k)),
         "points with |n| >= 0.1": len(e_k),
+        "K_oil worst points (|n| >= 0.1)": sorted(k_pts, key=lambda d: -d["K_oil error"])[:3],
         "load exponent n max abs error": float(np.max(e_n)),
         "load exponent n median abs error": float(np.median(e_n)),
         "dh_c_dw vs difference of own h_c, max abs error in n": float(np.max(e_fd)),
@@ -1144,8 +1202,8 @@ def error_statement(err):
         f"% over the {err['points with p_H <= 1 GPa']} points with p_H <= 1 GPa, which covers "
         "what the default case reaches (0.9 GPa). The cells and the direct solves are both "
         "grid-converged (auto grid, Richardson extrapolation), so this is the interpolation "
-        "error; where the Hertz pressure nears the 2 GPa cap the stencils also reach cells "
-        "above it, continued by extrapolation. K_oil: median "
+        "error; where the Hertz pressure nears the 2 GPa cap the stencils also reach the "
+        "first cell above it (solved) and the cells beyond (extrapolated). K_oil: median "
         f"{100 * err['K_oil median (|n| >= 0.1)']:.2g} %, worst "
         f"{100 * err['K_oil max (|n| >= 0.1)']:.2g} % where |n| >= 0.1; the load exponent n "
         f"within {err['load exponent n max abs error']:.2g} (median "
@@ -1154,11 +1212,11 @@ def error_statement(err):
         f"{err['dh_c_dw vs difference of own h_c, max abs error in n']:.1g} in n). Random "
         "points rarely land where n varies fastest: benchmarks/ehl_evaluator_midcells.py "
         "measures the evaluator between the nodes of each axis (for the default oil's table "
-        "K_oil is up to 7.9 % off between the U nodes and 5.6 % between the M nodes in the "
-        "piezoviscous-rigid transition at U of 1e-11 and above, 7.7 % between the M nodes next "
-        "to the cap and "
-        "up to 5.8 % between the SRR nodes at M 31.6 and high U (p_H 1.3-1.7 GPa); h_c is "
-        "within 0.41 %)."
+        "K_oil is up to 4.0 % off between the M nodes in the piezoviscous-rigid transition "
+        "at U of 1e-11 and above, 2.2 % between the U nodes and up to 5.8 % between the SRR "
+        "nodes at M 31.6 and high U (p_H 1.3-1.7 GPa); h_c is within 0.41 %). Where K_oil is "
+        "worst the direct solve's own n is up to 7 % from that of the doubled grid "
+        "(benchmarks/ehl_reference_convergence.py)."
     )
 
 

@@ -111,9 +111,10 @@ SINGLE_PRECISION_NODES = 400
 # within 0.0008 on 513 nodes; these figures predate the sub-grid boundary). At the ends the
 # two pairs' h_c differ: by 0.5e-4 to 1e-4 at H 0.76, by 1.5e-4 to 4.1e-4 at H 2.45 (U 3e-13 to
 # 4e-11; at H 3.9 by 0.75e-4 to 2e-4), a step between neighbouring cells of the evaluator's
-# table that bends its interpolant near the switch (up to 3.9 % of K_oil at M 1.2, U 4.1e-11).
-# An upper end at H 4 halves the step there but costs about a tenth more build time (1278
-# instead of 981 cells on 1025 nodes, 5 s), which the build's minute does not leave
+# table. Levelling the table's cells across it did not lower the evaluator's error there
+# (its worst near the switch, 2.6 % of K_oil at M 1.2, U 4.1e-11, is the interpolation of the
+# turning load exponent; see the evaluator's docstring). An upper end at H 4 halves the step
+# but costs about a tenth more build time (1278 instead of 981 cells on 1025 nodes, 5 s)
 TRANSITION_H = (0.75, 2.5)
 TRANSITION_NODES = 1025
 # h_c and its load derivative at the outlet boundary's sub-grid position
