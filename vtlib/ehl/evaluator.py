@@ -122,7 +122,14 @@ solves, is met at the median everywhere and at most points, not at the worst:
   1e-4 to 5e-4 in h_c are not what bends the interpolant there (seed 7's worst rose to 5.7 %);
   M nodes halving the transition cells (tried on single lines of U 1.3e-12 to 6e-11, not
   built): better at most points between them, worse next to the grid switch (7.9 % at
-  M 1.2, U 3.7e-11), and by their count some 5 s more build.
+  M 1.2, U 3.7e-11), and by their count some 5 s more build. With the C3 curvatures, the
+  solver's upper grid switch at H 4 instead of 2.5 (the table and the direct solves): the
+  M mid-cells of the high-U transition (M 1.1-1.7) from 4.0 to 1.4 %, 1.9 % at the switch's
+  new place (M 0.81), the worst along M then 2.6 % at M 23.7 and 2.5 % at the lower switch
+  (M 2.55, U 1.3e-12); seed 7's M 1.2 point from 2.3 to
+  below 0.5 %, the simulated cycles' worst unchanged (3.7 %, M 1.5-1.6, U 1.5e-11 to 1.9e-11,
+  where n turns within one cell and the direct solve is converged to 0.4 %); a build of
+  57.0-57.7 s (113 CPU s), too close to the minute to keep.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);

@@ -114,7 +114,9 @@ SINGLE_PRECISION_NODES = 400
 # table. Levelling the table's cells across it did not lower the evaluator's error there
 # (its worst near the switch, 2.6 % of K_oil at M 1.2, U 4.1e-11, is the interpolation of the
 # turning load exponent; see the evaluator's docstring). An upper end at H 4 halves the step
-# but costs about a tenth more build time (1278 instead of 981 cells on 1025 nodes, 5 s)
+# but costs about a tenth more build time (1287 instead of 990 cells on 1025 nodes, 3-5 s;
+# with the evaluator's C3 curvatures it took the worst between the table's M nodes in the
+# high-U transition from 4.0 to 1.4 % of K_oil, for a build of 57-58 s)
 TRANSITION_H = (0.75, 2.5)
 TRANSITION_NODES = 1025
 # h_c and its load derivative at the outlet boundary's sub-grid position
