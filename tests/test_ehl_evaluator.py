@@ -41,6 +41,28 @@ def test_evaluator_matches_direct_solves_at_random_points(ev):
         assert abs(s.dh_c_dw * w / s.h_c - r.dh_c_dw * w / r.h_c) < 0.004
 
 
+def test_measure_error_reports_its_points_and_refuses_a_bad_count(ev):
+    from vtlib.ehl.evaluator import error_statement, measure_error
+
+    # three random points (seed 2) against direct solves: h_c within the 1 % target, the
+    # K_oil statistics over at least one point with |n| >= 0.1, its worst points listed
+    # worst first, and a statement in words; a count that is not a whole positive number
+    # is refused
+    err = measure_error(ev, 3, seed=2)
+    assert err["points"] >= 3 and err["points with |n| >= 0.1"] >= 1
+    assert err["h_c max"] < 0.01
+    worst = err["K_oil worst points (|n| >= 0.1)"]
+    assert worst[0]["K_oil error"] == err["K_oil max (|n| >= 0.1)"]
+    assert [d["K_oil error"] for d in worst] == sorted(
+        (d["K_oil error"] for d in worst), reverse=True
+    )
+    assert all(abs(d["n direct"]) >= 0.1 for d in worst)
+    assert "K_oil: median" in error_statement(err)
+    for bad in (0, 2.5, True):
+        with pytest.raises(ValueError, match="n_points"):
+            measure_error(ev, bad)
+
+
 def test_evaluator_strong_eyring_thinning_within_one_percent(ev):
     # where the trilinear table of the first version missed by 4-5 %: slide-to-roll above 10
     # with p_H above 0.5 GPa (cam flanks near the entrainment floor); h_c within 1 %

@@ -1128,14 +1128,17 @@ def measure_error(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
 
     K_oil's relative error is unbounded where the load exponent n = -d ln h_c/d ln w crosses
     zero (piezoviscous-rigid regime): it is given over the points with |n| >= 0.1, and the
-    absolute error of n over all points.
+    absolute error of n over all points. Sampling goes on past ``n_points`` until at least
+    one point has |n| >= 0.1 (at 40 points about nine in ten have).
     """
+    if isinstance(n_points, bool) or not isinstance(n_points, int) or n_points < 1:
+        raise ValueError(f"n_points = {n_points!r} (-): a whole number of points, at least 1")
     rng = np.random.default_rng(seed)
     ax = ev.header["axes"]
     lub, ep = ev.lubricant, ev.e_prime
     e_hc, e_k, e_n, e_fd, worst, e_low, k_pts = [], [], [], [], None, [], []
     skipped = 0
-    while len(e_hc) < n_points:
+    while len(e_hc) < n_points or not e_k:
         M = math.exp(rng.uniform(math.log(ax["M"][0]), math.log(ax["M"][1])))
         U = math.exp(rng.uniform(math.log(ax["U"][0]), math.log(ax["U"][1])))
         if _hertz_pressure(M, U, ep) > P_CAP:
@@ -1178,7 +1181,7 @@ def measure_error(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
         fd = (ev.evaluate(w + d, R, u, us).h_c - ev.evaluate(w - d, R, u, us).h_c) / (2 * d)
         e_fd.append(abs(fd - s.dh_c_dw) / abs(s.h_c / w))
     return {
-        "points": n_points,
+        "points": len(e_hc),
         "seed": seed,
         "h_c max": float(np.max(e_hc)),
         "h_c median": float(np.median(e_hc)),
