@@ -109,10 +109,18 @@ solves, is met at the median everywhere and at most points, not at the worst:
   from the doubled grid's: at M 31.6, U 6e-11, SRR 1.28 and 4.07, 7.4 and 4.0 %, where the
   evaluator is 3.1 and 1.7 % from the doubled grid; at M 1.54, U 2.9e-11, SRR 0 (7.9 % between
   the U nodes before) 6.9 %, the evaluator 1.2 %; seed 7's worst (M 60, U 2.9e-11, 2.6 %)
-  1.7 %, the evaluator 0.6 %. Where the direct solve is converged (to 0.4 %), the evaluator
-  is still 2.6-4 % off at the worst points, all in the transition (M 1.2-1.6 at U 1.1e-11 to
-  4.1e-11, M 2.5 at U 1.2e-12): the load exponent's turn there is narrower than the refined
-  M cells resolve.
+  1.7 %, the evaluator 0.6 %. The table's cells are those direct solves, so they carry that
+  error too, unevenly: along U at M 1.6, SRR 0.35 (U 1.3e-11 to 2.3e-11) the auto grid's n is
+  0.1-5 % from the doubled grid's, and the evaluator, interpolating such cells, is 1.7-4.5 %
+  from the doubled grid even where the direct solve at the point happens to be within 0.4 %
+  of it (the simulated cycles' worst, M 1.5-1.6, U 1.5e-11 to 1.9e-11). There the load
+  exponent converges slowly: at M 1.54, U 2.3e-11, SRR 0 the single-grid n on 513, 1025,
+  2049 and 4097 nodes is -0.140, -0.176, -0.195 and -0.202 (about first order) and the
+  extrapolated pairs give -0.188 (the auto grid's), -0.202 and -0.204; 1 % there takes the
+  4097-node pair, several seconds per cold solve, beyond the table's minute and the cycle's 15 s.
+  Where the cells and the point are converged, the worst left is at the solver's lower grid
+  switch (M 2.5, U 1.2e-12: 2.7 %, the direct solve within 0.1 % of the doubled grid's): the
+  interpolation across the cells solved on the two grids.
 - The quintic's C3 curvatures (``_c3_curvatures``) took seed 7's worst from 3.9 to 2.6 %, the
   M mid-cells' from 7.7 to 4.0 % and the cycle's from 1.37 to 0.92 %, against the three-point
   differences of the slopes; the first cell above the cap solved took the M mid-cells next to

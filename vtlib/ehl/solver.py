@@ -117,6 +117,11 @@ SINGLE_PRECISION_NODES = 400
 # but costs about a tenth more build time (1287 instead of 990 cells on 1025 nodes, 3-5 s;
 # with the evaluator's C3 curvatures it took the worst between the table's M nodes in the
 # high-U transition from 4.0 to 1.4 % of K_oil, for a build of 57-58 s)
+# At high speed numbers (U above 1e-11) even the 1025 + 513 pair leaves the deep transition's
+# load exponent several % off: at M 1.54, U 2.3e-11, SRR 0 the single-grid n on 513, 1025,
+# 2049 and 4097 nodes is -0.140, -0.176, -0.195, -0.202 (about first order), the pairs
+# -0.188, -0.202, -0.204 (h_c within 0.07 % from 1025 on); benchmarks/ehl_reference_convergence.py
+# measures it where the evaluator is worst
 TRANSITION_H = (0.75, 2.5)
 TRANSITION_NODES = 1025
 # h_c and its load derivative at the outlet boundary's sub-grid position
