@@ -136,7 +136,7 @@ solves, is met at the median everywhere and at most points, not at the worst:
   new place (M 0.81), the worst along M then 2.6 % at M 23.7 and 2.5 % at the lower switch
   (M 2.55, U 1.3e-12); seed 7's M 1.2 point from 2.3 to
   below 0.5 %, the simulated cycles' worst unchanged (3.7 %, M 1.5-1.6, U 1.5e-11 to 1.9e-11,
-  where n turns within one cell and the direct solve is converged to 0.4 %); a build of
+  where the cells carry the auto grid's error in n, above); a build of
   57.0-57.7 s (113 CPU s), too close to the minute to keep.
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
@@ -813,12 +813,12 @@ def _c3_curvatures(g, slope, ln_nodes):
     g = np.asarray(g, dtype=float)
     s = np.asarray(slope, dtype=float)
     n = x.size
+    if n < 3:
+        raise ValueError(f"{n} nodes along M: the C3 curvatures need at least 3")
     ends = np.zeros((2,) + s.shape[1:])
     for e, i in enumerate((0, n - 1)):
         for j, c in _slope_difference_weights(x)[i]:
             ends[e] += c * s[j]
-    if n < 3:
-        return np.stack([ends[0], ends[1]])[:n]
     h = np.diff(x)
     hl, hr = h[:-1, None, None], h[1:, None, None]
     # the cell's third derivative at its ends, from (g0, g1, s0, s1, q0, q1) on width h:
