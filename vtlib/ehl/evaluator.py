@@ -95,7 +95,10 @@ solves, is met at the median everywhere and at most points, not at the worst:
   (M 31.6, U 4.7e-11), 2 % above 1 %.
 - the 2000 r/min cycle (197 angles with |n| >= 0.1 on half-degree steps, against cold
   solves): median 0.13 %, worst 0.92 % (``benchmarks/ehl_koil_error_sources.py`` moves the
-  worst angles onto table nodes: with M and U on nodes they are within 0.05-0.31 %).
+  worst angles onto table nodes: with M and U on nodes they are within 0.05-0.31 %). At the six
+  angles where the two differ most, against grid-converged fixed-node fits
+  (``benchmarks/ehl_load_exponent.py``), the evaluator is within 0.65 % and the direct solve
+  1.07 % (M 2.9-3.0, just below the solver's lower grid switch, on its 513-node pair).
 - the film states of the default case's simulated cycles
   (``benchmarks/ehl_evaluator_speeds.py``: 300, 1300, 2300, 3200 and 4000 r/min, 0.5 deg
   steps, the EHL regime, direct solves at the same inputs): median per angle 0.02-0.26 %,
