@@ -16,7 +16,13 @@ script takes
 solves each again on the doubled grid (2 n - 1 nodes of the auto grid's n, also extrapolated
 with its partner on every other node) and prints n from the auto grid, from the doubled grid
 and from the evaluator, and the K_oil errors (the relative error of n) of the evaluator
-against each and of the auto grid against the doubled one.
+against each and of the auto grid against the doubled one. It also prints how fast n itself
+changes with the load there (direct solves at +-1 % of the load) and the evaluator's error in
+n expressed as the load change that moves the direct solve's n as much: in the deep
+transition at high speed number n changes by 0.006-0.02 for 1 % of load (dn/d ln w 0.6-2),
+so there the evaluator's 2-4 % of K_oil is what 0.3-1 % more or less load does to the direct
+solve's. (In thin films at high M, where n changes slowly with the load, this measure is large
+and says nothing; there the doubled grid's column is the one to read.)
 """
 
 import os
@@ -25,6 +31,7 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
+import math  # noqa: E402
 import time  # noqa: E402
 from concurrent.futures import ProcessPoolExecutor  # noqa: E402
 
@@ -37,6 +44,7 @@ from vtlib.ehl.evaluator import (  # noqa: E402
 )
 
 E_PRIME = 206e9 / (1 - 0.3**2)
+LOAD_STEP = 0.01  # relative load step of dn/d ln w
 # the worst points of benchmarks/ehl_evaluator_midcells.py with the committed table
 # (M log-midpoints of their cells, SRR at the midpoint of the SRR coordinate's cell)
 MIDCELL_WORST = (
@@ -60,7 +68,13 @@ def _one(point):
     n_fine = -f.dh_c_dw * w / f.h_c
     s = ev.evaluate(w, R, u, us)
     n_ev = -s.dh_c_dw * w / s.h_c
-    return M, U, srr, r.x.size, nodes, n_auto, n_fine, n_ev
+    # how fast n itself changes with the load: direct solves at w (1 +- 1 %)
+    n_pm = []
+    for f in (1.0 + LOAD_STEP, 1.0 - LOAD_STEP):
+        q, (wq, _, _, _) = _solve_point(M * f, U, srr, lub, E_PRIME, R=R)
+        n_pm.append(-q.dh_c_dw * wq / q.h_c)
+    slope = (n_pm[0] - n_pm[1]) / (math.log1p(LOAD_STEP) - math.log1p(-LOAD_STEP))
+    return M, U, srr, r.x.size, nodes, n_auto, n_fine, n_ev, slope
 
 
 def main(argv=None):
@@ -90,20 +104,24 @@ def main(argv=None):
     print(
         "K_oil errors [%] (relative error of n) where the evaluator is worst: the evaluator "
         "against the auto-grid direct solve and against the doubled grid, and the auto grid "
-        "against the doubled grid"
+        "against the doubled grid; dn/dln w, the direct solve's n along the load (+-1 %), and "
+        "the evaluator's error in n as the load change [%] that moves the direct solve's n "
+        "as much"
     )
     head = (
         f"{'from':>9} {'M [-]':>8} {'U [-]':>9} {'SRR [-]':>8} {'p_H [GPa]':>9} {'grids':>10} "
         f"{'n auto':>8} {'n doubled':>9} {'n eval':>8} {'ev-auto':>8} {'ev-doubled':>10} "
-        f"{'auto-doubled':>12}"
+        f"{'auto-doubled':>12} {'dn/dln w':>8} {'as load':>7}"
     )
     print(head)
-    for o, (M, U, srr, n0, n1, na, nf, ne) in zip(origin, rows, strict=True):
+    for o, (M, U, srr, n0, n1, na, nf, ne, sl) in zip(origin, rows, strict=True):
         p_h = _hertz_pressure(M, U, E_PRIME) / 1e9
+        as_load = 100 * (ne - na) / sl if sl != 0.0 else math.inf
         print(
             f"{o:>9} {M:8.4g} {U:9.3e} {srr:8.4g} {p_h:9.2f} {f'{n0}/{n1}':>10} "
             f"{na:+8.4f} {nf:+9.4f} {ne:+8.4f} {100 * (na / ne - 1):+8.2f} "
-            f"{100 * (nf / ne - 1):+10.2f} {100 * (na / nf - 1):+12.2f}"
+            f"{100 * (nf / ne - 1):+10.2f} {100 * (na / nf - 1):+12.2f} {sl:+8.3f} "
+            f"{as_load:+7.2f}"
         )
     print(f"({time.perf_counter() - t0:.0f} s)")
 

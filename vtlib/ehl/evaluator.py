@@ -121,6 +121,9 @@ solves, is met at the median everywhere and at most points, not at the worst:
   2049 and 4097 nodes is -0.140, -0.176, -0.195 and -0.202 (about first order) and the
   extrapolated pairs give -0.188 (the auto grid's), -0.202 and -0.204; 1 % there takes the
   4097-node pair, several seconds per cold solve, beyond the table's minute and the cycle's 15 s.
+  K_oil itself is that sensitive there: n changes by 0.006-0.02 for 1 % of load (dn/d ln w of
+  0.6-2 at M 1.2-1.6, U 1.5e-11 to 6e-11), so the evaluator's 2-4 % there is what 0.3-1 % more
+  or less load does to the direct solve's K_oil (the benchmark's last column).
   Where the cells and the point are converged, the worst left is at the solver's lower grid
   switch (M 2.5, U 1.2e-12: 2.7 %, the direct solve within 0.1 % of the doubled grid's): the
   interpolation across the cells solved on the two grids.
