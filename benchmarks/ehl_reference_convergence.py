@@ -1,8 +1,8 @@
 """How far the direct solve itself is from the grid-converged load exponent where the
 evaluator's K_oil is worst.
 
-Run from the repository root: ``python benchmarks/ehl_reference_convergence.py`` (about ten
-seconds on two processes). The evaluator's errors are measured against direct solves with the
+Run from the repository root: ``python benchmarks/ehl_reference_convergence.py`` (about 15 s
+on two processes). The evaluator's errors are measured against direct solves with the
 solver's defaults (``n_nodes="auto"``: the a-priori grid, Richardson extrapolation). Where the
 load exponent n = -d ln h_c/d ln w is itself not grid-converged to 1 %, such a comparison
 mixes the evaluator's interpolation error with the reference's discretisation error. This
