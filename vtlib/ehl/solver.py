@@ -359,7 +359,15 @@ class _System:
     # piezoviscous-rigid transition on 513 nodes), an error that changes with the grid's offset
     # from X = 0 and so with the load (the film formula itself at X = 0 is worse: off the cell
     # centres piecewise constant pressure is first order). Built on first use: the systems of
-    # the load derivative's residual differences never need it
+    # the load derivative's residual differences never need it. As the grid moves with the load
+    # and X = 0 passes a node, the four-point stencil switches and the cubic's slope there
+    # jumps: where the film has structure on the node scale near X = 0 (the deep transition at
+    # high speed number) the load exponent jumps with it, by 0.016 on 1025 nodes at M 1.54,
+    # U 2.3e-11 (elsewhere, as at M 2.9, U 4.3e-12, n is smooth to 1e-4). Tried: the two
+    # four-point cubics of the cell blended linearly across it (C1, fourth order): no jump, but
+    # the evaluator's table built on it was no closer to the direct solves (random points, seed
+    # 7: 3.3 % worst against 2.6 %; between the M nodes 4.8 % against 4.0 %; the simulated
+    # cycles better at two speeds and worse at three), so not kept
     @cached_property
     def center_weights(self):
         return _center_weights(self.X)
