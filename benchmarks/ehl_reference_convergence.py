@@ -31,6 +31,7 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
+import functools  # noqa: E402
 import math  # noqa: E402
 import time  # noqa: E402
 from concurrent.futures import ProcessPoolExecutor  # noqa: E402
@@ -55,10 +56,16 @@ MIDCELL_WORST = (
 )
 
 
+@functools.cache
+def _evaluator():
+    """The committed table's evaluator, loaded once per worker process."""
+    return film_evaluator(load_lubricant(), E_PRIME)
+
+
 def _one(point):
     M, U, srr = point
-    lub = load_lubricant()
-    ev = film_evaluator(lub, E_PRIME)
+    ev = _evaluator()
+    lub = ev.lubricant
     # a radius that keeps |u_e| above the evaluator's entrainment floor (as measure_error)
     R = max(0.02, 1.01 * ev.entrainment_floor * lub.eta0 / (U * E_PRIME))
     r, (w, R, u, us) = _solve_point(M, U, srr, lub, E_PRIME, R=R)
@@ -89,7 +96,7 @@ def main(argv=None):
     if any(len(p) != 3 for p in extra):
         raise ValueError(f"--point takes M,U,SRR (three numbers), got {a.point}")
     t0 = time.perf_counter()
-    ev = film_evaluator(load_lubricant(), E_PRIME)
+    ev = _evaluator()
     points, origin = [], []
     for seed in (1, 7) if a.points > 0 else ():
         err = measure_error(ev, a.points, seed=seed)

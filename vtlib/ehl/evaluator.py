@@ -758,6 +758,15 @@ def _slope_difference_weights(ln_nodes):
     return out
 
 
+def _three_point_curvatures(slope, ln_nodes):
+    """Nodal derivatives along axis 0 of ``slope`` by :func:`_slope_difference_weights`."""
+    curv = np.zeros_like(slope)
+    for i, pairs in enumerate(_slope_difference_weights(ln_nodes)):
+        for j, c in pairs:
+            curv[i] += c * slope[j]
+    return curv
+
+
 def _fit_to_slopes(g, slope, ln_nodes, first, sigma_g=FIT_SIGMA_G, sigma_n=FIT_SIGMA_N):
     """Nodal g (axis 0 along ln M) with the nodes after ``first`` refitted: weighted least
     squares of the departures from the cells' g (standard deviation ``sigma_g``) and of the
@@ -775,10 +784,7 @@ def _fit_to_slopes(g, slope, ln_nodes, first, sigma_g=FIT_SIGMA_G, sigma_n=FIT_S
     last = x.size - 1
     if first >= last:
         return g.copy()
-    curv = np.zeros_like(slope)
-    for i, pairs in enumerate(_slope_difference_weights(x)):
-        for j, c in pairs:
-            curv[i] += c * slope[j]
+    curv = _three_point_curvatures(slope, x)
     k = np.arange(first, last)  # the cells of the fit
     h = (x[k + 1] - x[k])[:, None, None]
     integral = h * (slope[k] + slope[k + 1]) / 2 + h * h * (curv[k] - curv[k + 1]) / 12
@@ -821,10 +827,8 @@ def _c3_curvatures(g, slope, ln_nodes):
     n = x.size
     if n < 3:
         raise ValueError(f"{n} nodes along M: the C3 curvatures need at least 3")
-    ends = np.zeros((2,) + s.shape[1:])
-    for e, i in enumerate((0, n - 1)):
-        for j, c in _slope_difference_weights(x)[i]:
-            ends[e] += c * s[j]
+    three = _three_point_curvatures(s, x)
+    ends = three[[0, -1]]
     h = np.diff(x)
     hl, hr = h[:-1, None, None], h[1:, None, None]
     # the cell's third derivative at its ends, from (g0, g1, s0, s1, q0, q1) on width h:
@@ -844,10 +848,6 @@ def _c3_curvatures(g, slope, ln_nodes):
     ok = np.isfinite(flat).all(axis=0)  # a line with a missing cell: its own differences
     out[:, ok] = solve_banded((1, 1), ab, flat[:, ok])
     if not ok.all():
-        three = np.zeros_like(s)
-        for i, pairs in enumerate(_slope_difference_weights(x)):
-            for j, c in pairs:
-                three[i] += c * s[j]
         out[:, ~ok] = three.reshape(n, -1)[:, ~ok]
     return out.reshape(full.shape)
 
@@ -1170,7 +1170,8 @@ def measure_error(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
             continue
         s = ev.evaluate(w, R, u, us)
         n_direct = -r.dh_c_dw * w / r.h_c
-        e_n.append(abs(-s.dh_c_dw * w / s.h_c - n_direct))
+        n_eval = -s.dh_c_dw * w / s.h_c
+        e_n.append(abs(n_eval - n_direct))
         e = abs(s.h_c / r.h_c - 1)
         if worst is None or e > worst[0]:
             p_h = _hertz_pressure(M, U, ep)
@@ -1187,7 +1188,7 @@ def measure_error(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
                     "SRR": srr,
                     "p_H [Pa]": _hertz_pressure(M, U, ep),
                     "n direct": n_direct,
-                    "n evaluator": -s.dh_c_dw * w / s.h_c,
+                    "n evaluator": n_eval,
                     "K_oil error": e_k[-1],
                 }
             )
