@@ -49,10 +49,10 @@ LOAD_STEP = 0.01  # relative load step of dn/d ln w
 # the worst points of benchmarks/ehl_evaluator_midcells.py with the committed table
 # (M log-midpoints of their cells, SRR at the midpoint of the SRR coordinate's cell)
 MIDCELL_WORST = (
-    (1.241, 2.32e-11, 1.27),  # between the M nodes, the deep transition
-    (1.241, 6.0e-11, 0.0),  # between the M nodes, the deep transition
+    (23.71, 6.0e-11, 3.06),  # between the M nodes, p_H 1.5 GPa
+    (2.94, 3.0e-14, 91.9),  # between the M nodes, the lower transition
     (31.62, 6.0e-11, 4.07),  # between the SRR nodes, p_H 1.7 GPa
-    (31.62, 6.0e-11, 1.28),  # between the SRR nodes
+    (31.62, 4.73e-11, 3.88),  # between the U nodes
 )
 
 

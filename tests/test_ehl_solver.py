@@ -101,14 +101,17 @@ def _dimensionless_point(M, U, srr, lub, radius=0.02):
 
 def test_grid_error_is_second_order_and_extrapolation_removes_it():
     # M = 30 (p_H 1.05 GPa): one grid leaves h_c thin by ~ C dX^2; the Richardson pair of
-    # 513 (+ 257) nodes then matches the pair of 1025 (+ 513) within 0.2 %
+    # 513 (+ 257) nodes then matches the pair of 1025 (+ 513) within 0.2 % in h_c; h_min, the
+    # film's minimum at the outlet constriction, within 0.6 % (the 513 pair's h_min moves by
+    # -0.5 to +0.25 % against the 2049 pair's over M 28-32 as the constriction passes the
+    # nodes, the 1025 pair's by 0.1 %)
     lub = ehl.load_lubricant()
     w, r, u, us = _dimensionless_point(30.0, 1e-11, 10.0, lub)
     args = (w, r, E_PRIME, u, us, lub)
     single = [ehl.solve_line_contact(*args, n_nodes=n, extrapolate=False) for n in (513, 1025)]
     rich = [ehl.solve_line_contact(*args, n_nodes=n) for n in (513, 1025)]
     assert abs(rich[0].h_c / rich[1].h_c - 1) < 2e-3
-    assert abs(rich[0].h_min / rich[1].h_min - 1) < 2e-3
+    assert abs(rich[0].h_min / rich[1].h_min - 1) < 6e-3
     e513, e1025 = (1 - s.h_c / rich[1].h_c for s in single)
     assert e513 > 0.01  # one 513-node grid is more than 1 % thin here
     assert e513 / e1025 == pytest.approx(4.0, rel=0.15)  # halving dX quarters the error
@@ -133,9 +136,9 @@ def test_load_exponent_through_the_piezoviscous_rigid_transition():
     # M = 1.53, U 8e-12, SRR 0.77 (a flank angle of the default cycle at 2000 r/min): h_c
     # rises with load (n about -0.21). The default there is the 1025 + 513 pair
     # (TRANSITION_H) and its n is within 0.002 of the grid-converged exponent (K_oil within
-    # 1 %); with the sub-grid outlet boundary the 513 + 257 pair is within 0.003 too (0.0015
-    # measured; with the boundary pinned to a node it was more than 0.003 off, the reason for
-    # TRANSITION_NODES)
+    # 1 %); the 513 + 257 pair is 0.006 off (its error grows smoothly from 0.002 to 0.011 over
+    # M 1.45-1.61 against the 2049 pair's, the 1025 pair's stays within 0.0011: the reason
+    # for TRANSITION_NODES)
     lub = ehl.load_lubricant()
     w, r, u, us = _dimensionless_point(1.53, 8e-12, 0.77, lub)
     args = (w, r, E_PRIME, u, us, lub)
@@ -148,7 +151,8 @@ def test_load_exponent_through_the_piezoviscous_rigid_transition():
     assert default.x.size == solver.TRANSITION_NODES
     assert ref < -0.15
     assert abs(n_of(default) - ref) < 2e-3
-    assert abs(n_of(ehl.solve_line_contact(*args, n_nodes=513)) - ref) < 3e-3
+    n513 = n_of(ehl.solve_line_contact(*args, n_nodes=513))
+    assert 3e-3 < abs(n513 - ref) < 1e-2
 
 
 def test_thick_film_load_exponent_at_the_sub_grid_boundary(monkeypatch):
@@ -159,17 +163,21 @@ def test_thick_film_load_exponent_at_the_sub_grid_boundary(monkeypatch):
     for w in (80.0, 100.0, 125.0):
         r = ehl.solve_line_contact(w, R, E_PRIME, 1.0, 0.0, RIGID_OIL)
         assert -r.dh_c_dw * w / r.h_c == pytest.approx(1.0, abs=1e-3)
-    # the fixed-node fit that serves as the reference below gives the same limit
+    # the fixed-node fit that serves as the reference below gives the same limit, less the
+    # truncated inlet's share along nodes fixed in space (0.997-0.9985 on 1025 and 513 nodes
+    # over load ranges of +-5 to +-20 %)
     one = ehl.solve_line_contact(
         100.0, R, E_PRIME, 1.0, 0.0, RIGID_OIL, n_nodes=513, extrapolate=False
     )
     assert solver._fixed_node_exponent(one, np.linspace(0.9, 1.1, 5), 2) == pytest.approx(
-        1.0, abs=1e-3
+        1.0, abs=4e-3
     )
     # piezoviscous thick films (M 0.26, SRR 57; M 0.03, U 1e-13, SRR 0): against fits of
     # 1025-node films over +-15 % of the load on one physical grid, the default n is within
-    # 0.003 (the default's derivative follows the grid of cold solves, whose inlet
-    # lengthens with the film; the reference's, nodes fixed in space); at the second, one
+    # 0.004 (0.0030 measured at M 0.03: the default's derivative follows the grid of cold
+    # solves, whose inlet lengthens with the film; the reference's, nodes fixed in space,
+    # leaves out the truncated inlet's share, 0.0035 in the rigid-isoviscous limit); at the
+    # second, one
     # 513-node Newton derivative along nodes fixed in space at the sub-grid boundary is within
     # 0.002 (measured 0.0014), with the boundary pinned to its node more than 0.006 off (the
     # sawtooth)
@@ -179,7 +187,7 @@ def test_thick_film_load_exponent_at_the_sub_grid_boundary(monkeypatch):
         base = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=1025, extrapolate=False)
         n_ref = solver._fixed_node_exponent(base, np.linspace(0.85, 1.15, 13), 3)
         default = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub)
-        assert abs(-default.dh_c_dw * w / default.h_c - n_ref) < 0.003
+        assert abs(-default.dh_c_dw * w / default.h_c - n_ref) < 0.004
         if check_single:
             # the single grid's derivative along the reference's path (nodes fixed in space)
             monkeypatch.setattr(solver, "CENTRAL_PATH", "physical")
@@ -198,15 +206,16 @@ def test_thick_film_load_exponent_at_the_sub_grid_boundary(monkeypatch):
 
 def test_sub_grid_boundary_removes_the_sawtooth(monkeypatch):
     # M 0.93, U 9e-12 (piezoviscous-rigid transition), one 513-node grid fixed in space, loads
-    # 1 % apart across a switch of the pinned outlet node (near +1.5 %): with the boundary at
-    # its sub-grid position the load exponent varies smoothly (second differences under 3e-4;
-    # measured 1.1e-4 over +-15 %) and agrees with the difference quotient of the film it gives
-    # within 2e-4 (6e-5 measured); pinned to the node, it jumps (second differences over 3e-3;
-    # 5.9e-3 measured) and misses the difference quotient by up to 2.6e-3
+    # 1 % apart across a switch of the pinned outlet node (near +19 %; the next is near -15 %):
+    # with the boundary at its sub-grid position the load exponent varies smoothly (second
+    # differences under 3e-4; measured 1e-4 over -30 to +40 %) and agrees with the difference
+    # quotient of the film it gives within 2e-4 (1e-4 measured); pinned to the node, it jumps
+    # (second differences over 3e-3; 5.5e-3 measured) and misses the difference quotient by up
+    # to 1.7e-3
     lub = ehl.load_lubricant()
     w, r_, u, us = _dimensionless_point(0.931, 9e-12, 0.0, lub)
     base = ehl.solve_line_contact(w, r_, E_PRIME, u, us, lub, n_nodes=513, extrapolate=False)
-    f = np.linspace(0.96, 1.06, 11)
+    f = np.linspace(1.14, 1.24, 11)
     # the derivative along the sweep's path
     monkeypatch.setattr(solver, "CENTRAL_PATH", "physical")
 
@@ -501,3 +510,40 @@ def test_film_kernel_is_the_integral_of_the_log_kernel():
                 0
             ]
             assert G[i, j] == pytest.approx(-val / math.pi, rel=1e-9, abs=1e-12)
+
+
+def test_grid_has_a_node_at_the_centre_and_the_load_exponent_does_not_jump():
+    # every grid has a node at X = 0, on an even index (a node of the Richardson partner too),
+    # and the inlet end where the domain puts it
+    X = solver._grid_nodes(-45.1406, 5.1, 1025)
+    k = int(np.flatnonzero(X == 0.0)[0])
+    assert k % 2 == 0 and X[0] == pytest.approx(-45.1406, rel=1e-12)
+    assert abs(X[-1] - 5.1) <= X[1] - X[0]
+    # M 1.583-1.604, U 1.44e-11, SRR 0.36 (the deep transition at high speed number): with X = 0
+    # between nodes, X = 0 passed a node of the 1025-node grid between M 1.593 and 1.598 and
+    # the load exponent of the default solve jumped by 0.013 (second differences up to 0.008
+    # over these five loads); with the node at X = 0 its second differences over steps of
+    # 0.32 % in M stay under 1e-3 (2e-4 measured)
+    lub = ehl.load_lubricant()
+    n = []
+    for M in np.exp(np.linspace(math.log(1.5832), math.log(1.6035), 5)):
+        w, r, u, us = _dimensionless_point(M, 1.4428e-11, 0.3553, lub)
+        res = ehl.solve_line_contact(w, r, E_PRIME, u, us, lub)
+        assert res.x.size == solver.TRANSITION_NODES
+        n.append(-res.dh_c_dw * w / res.h_c)
+    assert np.max(np.abs(np.diff(n, 2))) < 1e-3
+
+
+def test_transition_floor_has_no_step():
+    # the fewest nodes of "auto": TRANSITION_NODES inside TRANSITION_H, 513 beyond a factor
+    # TRANSITION_RAMP outside it, odd, and no step larger than two nodes for a change of
+    # 0.06 % in the film estimate anywhere
+    lo, hi = solver.TRANSITION_H
+    ramp = solver.TRANSITION_RAMP
+    assert solver._transition_floor(math.sqrt(lo * hi)) == solver.TRANSITION_NODES
+    assert solver._transition_floor(lo / ramp / 1.01) == solver.MIN_AUTO_NODES
+    assert solver._transition_floor(hi * ramp * 1.01) == solver.MIN_AUTO_NODES
+    h = np.exp(np.linspace(math.log(lo / ramp / 1.1), math.log(hi * ramp * 1.1), 4001))
+    floor = np.array([solver._transition_floor(x) for x in h])
+    assert np.all(floor % 2 == 1)
+    assert np.max(np.abs(np.diff(floor))) <= 2

@@ -70,87 +70,77 @@ describe one curve: the interpolant no longer bends between nodes whose h_c and 
 difference quotient of their h_c, and the M mid-cells up to 13 % off).
 
 Measured against direct solves at random points inside the domain (``measure_error``; seeds 1
-and 7, 40 points each), h_c has a median error of 0.009-0.019 % and a worst of 0.39 and
-0.24 %; the header of the committed table states its own check. Over the default 2000 r/min
+and 7, 40 points each), h_c has a median error of 0.005-0.007 % and a worst of 0.39 and
+0.31 %; the header of the committed table states its own check. Over the default 2000 r/min
 cycle the worst is 0.06 % (notebook 03). Between the nodes of one axis with the other two on
 nodes (``benchmarks/ehl_evaluator_midcells.py``, inside the domain) the worst is 0.38 %
-between the SRR nodes (504 points), 0.28 % between the M nodes (750) and 0.41 % between the U
+between the SRR nodes (504 points), 0.11 % between the M nodes (750) and 0.41 % between the U
 nodes (252).
 
 K_oil = -L/dh_c_dw: its relative error is that of the load exponent n = -d ln h_c/d ln w
 divided by n, so it is unbounded where n crosses zero (twice, in the piezoviscous-rigid
 transition at M about 1-2.5, where h_c rises with load). The target, 1 % against direct
-solves, is met at the median everywhere and at most points, not at the worst:
+solves, is met at random points and over the default cycle, not at the worst between the
+nodes nor at the worst angle of two of five simulated cycles:
 
-- random points with |n| >= 0.1 (``measure_error``; seeds 1 and 7, 36 and 37 points): median
-  0.036 % for both, worst 0.90 and 2.6 %; n within 0.0044-0.0049 of the direct solve's
-  (median 0.0002). The benchmark's seed 11 (19 points): median 0.02 %, worst 0.38 %. Sampled
-  uniformly in ln(1 + SRR) over the box SRR <= 200, U SRR <= 4e-10 instead (seeds 1, 7, 11,
-  3, 140 points), the worst is 0.74 %.
+- random points with |n| >= 0.1 (``measure_error``, 40 points each; seeds 1, 7, 11 and 3):
+  median 0.018-0.038 %, worst 0.71, 0.70, 0.39 and 0.58 %.
 - between the nodes of one axis (``benchmarks/ehl_evaluator_midcells.py``, points with
   |n| >= 0.1; M every fourth of the 29 nodes for the SRR and U audits): along SRR (427
-  points) median 0.04 %, 1 % of the points above 1 %, the worst at M 31.6 and U 2.3e-11 to
-  6e-11 (p_H 1.3-1.7 GPa: 5.8, 4.1 and 1.6 %); along M (624) median 0.02 %, worst 4.0 % in
-  the transition (M 1.24, U 2.3e-11), 4 % above 1 %; along U (214) median 0.03 %, worst 2.2 %
-  (M 31.6, U 4.7e-11), 2 % above 1 %.
+  points) median 0.04 %, worst 2.7 % (M 31.6, U 6e-11, p_H 1.7 GPa), 2 % of the points above
+  1 %; along M (624) median 0.03 %, worst 2.5 % (M 23.7, U 6e-11, p_H 1.5 GPa), 2 % above
+  1 % (in the transition at most 1.6 %); along U (214) median 0.03 %, worst 2.5 % (M 31.6,
+  U 4.7e-11), 1 % above 1 %.
 - the 2000 r/min cycle (197 angles with |n| >= 0.1 on half-degree steps, against cold
-  solves): median 0.13 %, worst 0.92 % (``benchmarks/ehl_koil_error_sources.py`` moves the
-  worst angles onto table nodes: with M and U on nodes they are within 0.05-0.31 %). At the six
+  solves, ``benchmarks/ehl_koil_error_sources.py``): median 0.04 %, worst 0.57 %; at the six
   angles where the two differ most, against grid-converged fixed-node fits
-  (``benchmarks/ehl_load_exponent.py``), the evaluator is within 0.65 % and the direct solve
-  1.07 % (M 2.9-3.0, just below the solver's lower grid switch, on its 513-node pair).
+  (``benchmarks/ehl_load_exponent.py``), the evaluator is within 0.71 % and the direct solve
+  within 0.14 %.
 - the film states of the default case's simulated cycles
   (``benchmarks/ehl_evaluator_speeds.py``: 300, 1300, 2300, 3200 and 4000 r/min, 0.5 deg
-  steps, the EHL regime, direct solves at the same inputs): median per angle 0.02-0.26 %,
-  worst 0.92-3.7 % (M 1.5-2.5, the transition), 0-8 % of the angles with |n| >= 0.1 above
-  1 %; the regime median of K_oil within 0.7 % at four of the speeds and 5.8 % low at 1300
-  r/min (n 0.03 at the median angle); h_c within 0.07 %.
+  steps, the EHL regime, direct solves at the same inputs): median per angle 0.02-0.17 %,
+  worst 0.68, 0.67, 1.25, 0.95 and 1.09 % (the last three in the deep transition at high
+  speed number, M 1.6, U 1.1e-11 to 1.9e-11), 0-4 % of the angles with |n| >= 0.1 above 1 %;
+  h_c within 0.07 %.
 - Part of the worst is the direct solve's own error (``benchmarks/ehl_reference_convergence.py``
-  solves the worst points again on the doubled grid). In the deep transition at high U
-  (M 1.2-1.7, U above 1e-11, where n dips to -0.28 and comes back to 0 within one refined M
-  cell) and in thin films at high U (M 30-60, p_H 1.7-1.9 GPa) the auto grid's n is up to 7 %
-  from the doubled grid's: at M 31.6, U 6e-11, SRR 1.28 and 4.07, 7.4 and 4.0 %, where the
-  evaluator is 3.1 and 1.7 % from the doubled grid; at M 1.54, U 2.9e-11, SRR 0 (7.9 % between
-  the U nodes before) 6.9 %, the evaluator 1.2 %; seed 7's worst (M 60, U 2.9e-11, 2.6 %)
-  1.7 %, the evaluator 0.6 %. The table's cells are those direct solves, so they carry that
-  error too, unevenly: along U at M 1.6, SRR 0.35 (U 1.3e-11 to 2.3e-11) the auto grid's n is
-  0.1-5 % from the doubled grid's, and the evaluator, interpolating such cells, is 1.7-4.5 %
-  from the doubled grid even where the direct solve at the point happens to be within 0.4 %
-  of it (the simulated cycles' worst, M 1.5-1.6, U 1.5e-11 to 1.9e-11). There the load
-  exponent converges slowly: at M 1.54, U 2.3e-11, SRR 0 the single-grid n on 513, 1025,
-  2049 and 4097 nodes is -0.140, -0.176, -0.195 and -0.202 (about first order) and the
-  extrapolated pairs give -0.188 (the auto grid's), -0.202 and -0.204; 1 % there takes the
-  4097-node pair, several seconds per cold solve, beyond the table's minute and the cycle's 15 s.
-  K_oil itself is that sensitive there: n changes by 0.006-0.02 for 1 % of load (dn/d ln w of
-  0.6-2 at M 1.2-1.6, U 1.5e-11 to 6e-11), so the evaluator's 2-4 % there is what 0.3-1 % more
-  or less load does to the direct solve's K_oil (the benchmark's last column).
-  Where the cells and the point are converged, the worst left is at the solver's lower grid
-  switch (M 2.5, U 1.2e-12: 2.7 %, the direct solve within 0.1 % of the doubled grid's): the
-  interpolation across the cells solved on the two grids.
-- The quintic's C3 curvatures (``_c3_curvatures``) took seed 7's worst from 3.9 to 2.6 %, the
-  M mid-cells' from 7.7 to 4.0 % and the cycle's from 1.37 to 0.92 %, against the three-point
-  differences of the slopes; the first cell above the cap solved took the M mid-cells next to
-  the cap from 7.7 to 1.9 %. Tried and not kept: levelling the cells on the solver's
-  transition grid (``solver.TRANSITION_H``) with their neighbours' grid (each end solved
-  again on the coarser pair, the run moved by the line through the two steps): the steps of
-  1e-4 to 5e-4 in h_c are not what bends the interpolant there (seed 7's worst rose to 5.7 %);
-  M nodes halving the transition cells (tried on single lines of U 1.3e-12 to 6e-11, not
-  built): better at most points between them, worse next to the grid switch (7.9 % at
-  M 1.2, U 3.7e-11), and by their count some 5 s more build. With the C3 curvatures, the
-  solver's upper grid switch at H 4 instead of 2.5 (the table and the direct solves): the
-  M mid-cells of the high-U transition (M 1.1-1.7) from 4.0 to 1.4 %, 1.9 % at the switch's
-  new place (M 0.81), the worst along M then 2.6 % at M 23.7 and 2.5 % at the lower switch
-  (M 2.55, U 1.3e-12); seed 7's M 1.2 point from 2.3 to
-  below 0.5 %, the simulated cycles' worst unchanged (3.7 %, M 1.5-1.6, U 1.5e-11 to 1.9e-11,
-  where the cells carry the auto grid's error in n, above); a build of
-  57.0-57.7 s (113 CPU s), too close to the minute to keep.
+  solves the worst points again on the doubled grid): in thin films at high U (M 23.7-31.6,
+  U 4.7e-11 to 6e-11, p_H 1.5-1.7 GPa, beyond the 0.9 GPa the default case reaches) the auto
+  grid's n is 1.0-3.0 % from the doubled grid's, and the evaluator 0.5-1.7 %. In the deep
+  transition at high U the load exponent converges slowly with the grid (at M 1.54,
+  U 2.3e-11, SRR 0 the pairs on 1025, 2049 and 4097 nodes give -0.191, -0.202 and -0.205),
+  but smoothly, and the table's cells are those same direct solves, so the evaluator follows
+  them (at M 1.24, U 2.3e-11 within 0.02 %). K_oil itself is sensitive there: n changes by
+  0.006-0.01 for 1 % of load (dn/d ln w of 0.6-1).
+- What took the worst down (all measured with the table rebuilt and against direct solves
+  of the same solver): the solver's grid with a node at X = 0 (``solver._grid_nodes``), so
+  that the central film is a nodal value and the load exponent no longer jumps where X = 0
+  passes a node (it jumped by 0.013, 7 % of K_oil, between M 1.593 and 1.598 at U 1.44e-11
+  on the 1025-node pair; the simulated cycles' worst had been 2.0-3.7 % at 2300-4000 r/min,
+  seed 7's 2.6 %, the M mid-cells' 4.0 %), and the ramp of the solver's transition grid
+  (``solver.TRANSITION_RAMP``), so that the node count has no step at the ends of
+  ``solver.TRANSITION_H`` (at its lower end the 300 r/min cycle had been 2.75 % off, M 2.5,
+  U 1.2e-12). Before them: the quintic's C3 curvatures (``_c3_curvatures``) took seed 7's
+  worst from 3.9 to 2.6 %, the M mid-cells' from 7.7 to 4.0 % and the cycle's from 1.37 to
+  0.92 %, against the three-point differences of the slopes; the first cell above the cap
+  solved took the M mid-cells next to the cap from 7.7 to 1.9 %.
+- Tried and not kept (measured before the node at X = 0 and the ramp): levelling the cells on
+  the solver's transition grid with their neighbours' grid (each end solved again on the
+  coarser pair, the run moved by the line through the two steps): seed 7's worst rose to
+  5.7 %; M nodes halving the transition cells (on single lines, not built): worse next to the
+  grid switch (7.9 % at M 1.2, U 3.7e-11), and on the line U 1.44e-11, SRR 0.36 no closer
+  (the direct solves jumped where X = 0 passed a node); the solver's upper grid switch at H 4
+  instead of 2.5: the transition's M mid-cells from 4.0 to 1.4 %, but a build of
+  57.0-57.7 s; node counts following the spacing continuously instead of doubling (odd
+  counts from 513): thin films at high M, refined less, up to 1.9 % off (seed 3, M 61.5).
 
 Speed, load and radius never need a rebuild (they are the axes). A different oil or E'
 does: ``python -m vtlib.ehl.evaluator build`` (or ``film_evaluator(..., build=True)``);
-it runs on two processes: 103-109 CPU seconds of solves in three builds on this machine when
-it was idle (117 lines of 29 cells, 3168 of them solved), 52-55 s wall on two cores, under
+it runs on two processes: 110-112 CPU seconds of solves in two builds on this machine when
+it was idle (117 lines of 29 cells, 3168 of them solved), 56-57 s wall on two cores, under
 the minute aimed at (``benchmarks/ehl_build.py``; the same build's CPU time has varied by
-15 % from one hour to the next on this machine): the SRR axis's lines all inside the domain
+15 % from one hour to the next on this machine). The ramp of the solver's transition grid
+(549 cells between 513 and 1025 nodes, on 513 before) added about 7 CPU seconds to the
+103-109 of the table before it; the SRR axis's lines all inside the domain
 (nine per U, where the former axis solved 107 of 117 lines, ten of them only for the
 stencils) and the M refinement up to 10 added about a seventh to the 93-96 CPU seconds of the
 previous table, the three nodes left out took back about half of that, and the first cells
@@ -1112,7 +1102,9 @@ def build_table(
         },
         "n_nodes": n_nodes,
         "grid": "solve_line_contact(n_nodes='auto'): nodes_needed, doubled while the solved "
-        "film is too thin for the spacing; Richardson extrapolation of h_c, h_min and their "
+        "film is too thin for the spacing, at least 1025 in the deep piezoviscous-rigid "
+        "transition (solver.TRANSITION_H, ramped down to 513 outside it), a node at x = 0 "
+        "(the central film a nodal value); Richardson extrapolation of h_c, h_min and their "
         "load derivatives with the solve on every other node; each cell on the grid a cold "
         "solve builds (reuse_grid=False), h_c and its load exponent at the outlet boundary's "
         "sub-grid position, the exponent along the cold solves' grid path",

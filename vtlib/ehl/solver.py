@@ -11,7 +11,8 @@ with lam = 12 eta0 u_e R^2/(b^3 p_H), sig = 12 eta0 R^3 (dh/dt)/(b^4 p_H) (squee
 film change rate dh/dt), rho, eta relative to ambient, and the Ree-Eyring flow factor
 Phi = sqrt(1 + (eta u_s/(tau0 h))^2) (Conry, Wang & Cusano 1987).
 
-Discretisation: uniform grid, conservative central differences for the Poiseuille term,
+Discretisation: uniform grid with a node at x = 0 (the central film is a nodal value),
+conservative central differences for the Poiseuille term,
 second-order upwind for the wedge term, the line-contact kernel of piecewise constant
 pressure (Venner & Lubrecht, Multilevel Methods in Lubrication, ch. 5) as a dense Toeplitz
 matrix. Cavitation by complementarity, min(P_i, -A_i/|dA_i/dP_i|) = 0, which gives the
@@ -30,9 +31,9 @@ pressure zone and interpolated onto the new grid; if that fails, a cold start, a
 continuation in the pressure-viscosity coupling (ln eta scaled by t from 0 to 1). The load
 derivatives solve the Newton system at the solution, by iterative refinement on the last
 factorisation (a chord one when it is still close) with double-precision products: h_c's along
-nodes fixed in space, h_min's and the warm-start tangent along nodes fixed in Hertz units
-(which follow the outlet constriction). The central film h_c is the cubic interpolant of the
-nodal film at x = 0.
+the grid path of cold solves (the nodes scaled with the inlet, x = 0 kept on its node), h_min's
+and the warm-start tangent along nodes fixed in Hertz units (which follow the outlet
+constriction). The central film h_c is the nodal film at x = 0.
 
 The discrete cavitation boundary is pinned to a node, and the Newton derivative of one active
 set is a sawtooth in the load that jumps each time the boundary crosses a node (+-0.002-0.007 in
@@ -112,17 +113,26 @@ SINGLE_PRECISION_NODES = 400
 # two pairs' h_c differ: by 0.5e-4 to 1e-4 at H 0.76, by 1.5e-4 to 4.1e-4 at H 2.45 (U 3e-13 to
 # 4e-11; at H 3.9 by 0.75e-4 to 2e-4), a step between neighbouring cells of the evaluator's
 # table. Levelling the table's cells across it did not lower the evaluator's error there
-# (its worst near the switch, 2.6 % of K_oil at M 1.2, U 4.1e-11, is the interpolation of the
-# turning load exponent; see the evaluator's docstring). An upper end at H 4 halves the step
-# but costs about a tenth more build time (1287 instead of 990 cells on 1025 nodes, 3-5 s;
-# with the evaluator's C3 curvatures it took the worst between the table's M nodes in the
-# high-U transition from 4.0 to 1.4 % of K_oil, for a build of 57-58 s)
+# (its worst near the switch was 2.6 % of K_oil at M 1.2, U 4.1e-11); the ramp below, which
+# removes the step, did (with X = 0 on a node, _grid_nodes: below 0.5 % there). An upper end
+# at H 4 halves the step but costs about a tenth more build time (1287 instead of 990 cells
+# on 1025 nodes, 3-5 s; with the evaluator's C3 curvatures it took the worst between the
+# table's M nodes in the high-U transition from 4.0 to 1.4 % of K_oil, for a build of
+# 57-58 s; measured before the ramp and the node at X = 0)
 # At high speed numbers (U above 1e-11) even the 1025 + 513 pair leaves the deep transition's
 # load exponent several % off: at M 1.54, U 2.3e-11, SRR 0 the single-grid n on 513, 1025,
-# 2049 and 4097 nodes is -0.140, -0.176, -0.195, -0.202 (about first order), the pairs
-# -0.188, -0.202, -0.204 (h_c within 0.07 % from 1025 on); benchmarks/ehl_reference_convergence.py
-# measures it where the evaluator is worst
+# 2049 and 4097 nodes is -0.164, -0.184, -0.198, -0.204 (about first order), the pairs
+# -0.173, -0.191 (the auto grid's), -0.202, -0.205 (h_c within 0.06 % from 1025 on). It is
+# smooth in the load and along M, so the evaluator's table, made of the same solves, follows
+# it; benchmarks/ehl_reference_convergence.py measures it where the evaluator is worst
 TRANSITION_H = (0.75, 2.5)
+# outside each end of TRANSITION_H the floor of "auto" falls from TRANSITION_NODES to 513
+# linearly in ln H over this factor of H (_transition_floor), so that the grid has no step at
+# the ends: with a step (1025 nodes inside, 513 outside) the direct solve's load exponent
+# jumped there and the evaluator's table, interpolating across it, was up to 2.7 % off in
+# K_oil at the lower end (M 2.5, U 1.2e-12, the 300 r/min cycle), 0.7 % with the ramp; the
+# ramp costs about 4 s of the table's build
+TRANSITION_RAMP = 1.5
 TRANSITION_NODES = 1025
 # h_c and its load derivative at the outlet boundary's sub-grid position
 # (_boundary_envelope), in place of those with the boundary pinned to a node
@@ -354,20 +364,17 @@ class _System:
         c0[0], c1[0], c2[0] = 1.0 / self.dx, -1.0 / self.dx, 0.0
         self.upwind = (c0, c1, c2)
 
-    # the central film, H at X = 0, by cubic interpolation of the nodal film: X = 0 is rarely a
-    # node, and linear interpolation leaves up to H'' dX^2/8 (1e-4 of h_c in the
-    # piezoviscous-rigid transition on 513 nodes), an error that changes with the grid's offset
-    # from X = 0 and so with the load (the film formula itself at X = 0 is worse: off the cell
-    # centres piecewise constant pressure is first order). Built on first use: the systems of
-    # the load derivative's residual differences never need it. As the grid moves with the load
-    # and X = 0 passes a node, the four-point stencil switches and the cubic's slope there
-    # jumps: where the film has structure on the node scale near X = 0 (the deep transition at
-    # high speed number) the load exponent jumps with it, by 0.016 on 1025 nodes at M 1.54,
-    # U 2.3e-11 (elsewhere, as at M 2.9, U 4.3e-12, n is smooth to 1e-4). Tried: the two
-    # four-point cubics of the cell blended linearly across it (C1, fourth order): no jump, but
-    # the evaluator's table built on it was no closer to the direct solves (random points, seed
-    # 7: 3.3 % worst against 2.6 %; between the M nodes 4.8 % against 4.0 %; the simulated
-    # cycles better at two speeds and worse at three), so not kept
+    # the central film, H at X = 0: the solver's grids have a node there (_grid_nodes, also on
+    # the grids moved along the load derivative's paths), where the four-point Lagrange
+    # weights are those of that node alone; on a grid without one, the cubic interpolant of
+    # the nodal film (linear interpolation leaves up to H'' dX^2/8, 1e-4 of h_c in the
+    # piezoviscous-rigid transition on 513 nodes; the film formula itself at X = 0 is worse:
+    # off the cell centres piecewise constant pressure is first order). Built on first use:
+    # the systems of the load derivative's residual differences never need it. With X = 0
+    # between nodes, the four-point stencil switched as the grid moved with the load and the
+    # load exponent jumped (by 0.016 on 1025 nodes at M 1.54, U 2.3e-11); blending the two
+    # cubics of the cell (C1) removed the jump but not the evaluator's worst errors (then the
+    # table's own grid switches), the node at X = 0 removes it (_grid_nodes)
     @cached_property
     def center_weights(self):
         return _center_weights(self.X)
@@ -567,6 +574,23 @@ def _domain(h_est, squeeze_only):
     return -(3.5 + 12.0 * r + 12.0 * r * min(1.0, r / 2.0)), 1.3 + 2.0 * r
 
 
+def _grid_nodes(x_in, x_out, n):
+    """``n`` uniform nodes from ``x_in`` (< 0) to within a spacing of ``x_out`` with X = 0 on
+    node k, k even, so that it is a node of the Richardson partner (every other node) too.
+
+    The central film is then a nodal value. With X = 0 between nodes (the nodes spread evenly
+    from x_in to x_out) it was the four-point cubic of the nodal film, and as the grid moved
+    with the load X = 0 passed nodes, the stencil switched and the load exponent jumped: by
+    0.013 (7 % of K_oil) between M 1.593 and 1.598 on the 1025-node pair at U 1.44e-11,
+    SRR 0.36, where the film has node-scale structure near X = 0 (the deep transition at high
+    speed number); with X = 0 on a node n runs smoothly there (second differences of 1e-5 at
+    steps of 0.3 % in M). That jump was the worst of the evaluator's table against the direct
+    solves over the simulated cycles (3.7 % at 3200 r/min; 0.95 % with X = 0 on a node and the
+    transition ramp, TRANSITION_RAMP)."""
+    k = 2 * round(0.5 * (n - 1) * -x_in / (x_out - x_in))
+    return (np.arange(n) - k) * (-x_in / k)
+
+
 def required_spacing(h_est):
     """Largest grid spacing [Hertz half-widths] accepted for a film estimate H (Hertzian)."""
     return min(0.1 * max(1.0, math.sqrt(2.0 * h_est)), math.sqrt(2.0 * h_est) / NODES_PER_SQRT_2H)
@@ -587,6 +611,19 @@ def _doubled_nodes(span, dx_max, n_max=None):
     while span / (n - 1) > dx_max and (n_max is None or n < n_max):
         n = 2 * n - 1
     return n
+
+
+def _transition_floor(h_est):
+    """Fewest nodes (odd) of "auto" with Richardson extrapolation for Moes's Hertzian film
+    ``h_est``: TRANSITION_NODES within TRANSITION_H, falling to 513 linearly in ln H over a
+    factor TRANSITION_RAMP of H outside each end."""
+    lo, hi = TRANSITION_H
+    lr = math.log(TRANSITION_RAMP)
+    up = math.log(h_est / lo) / lr + 1.0
+    down = math.log(hi / h_est) / lr + 1.0
+    t = min(1.0, max(0.0, up), max(0.0, down))
+    n = MIN_AUTO_NODES + t * (TRANSITION_NODES - MIN_AUTO_NODES)
+    return 2 * math.ceil(0.5 * (n - 1)) + 1
 
 
 def _matched_h0(st, X, Kpi, P, h_est):
@@ -844,18 +881,17 @@ def _physical_path(w):
 def _domain_path(w, R, ep, ue, lub, squeeze_only):
     """The grid path of cold solves (:func:`_domain` of Moes's film at each load, the node
     count fixed), as (dc/dw, d delta/dw) of X -> c X + delta: the path along which the
-    solver's own h_c(w) runs, its truncated inlet and its spacing included."""
+    solver's own h_c(w) runs, its truncated inlet and its spacing included. The nodes scale
+    with the inlet end and X = 0 stays on its node (:func:`_grid_nodes`), so delta = 0."""
     if squeeze_only:
         return 0.0, 0.0
     ends = [
-        _domain(_moes_hc_hertzian(*moes_groups(ww, R, ep, ue, lub)), False)
+        _domain(_moes_hc_hertzian(*moes_groups(ww, R, ep, ue, lub)), False)[0]
         for ww in (w * (1.0 + 1e-6), w * (1.0 - 1e-6))
     ]
-    (a0, b0) = _domain(_moes_hc_hertzian(*moes_groups(w, R, ep, ue, lub)), False)
-    c = [(b - a) / (b0 - a0) for a, b in ends]
-    d = [a - ci * a0 for (a, _), ci in zip(ends, c, strict=True)]
-    dw = 2e-6 * w
-    return (c[0] - c[1]) / dw, (d[0] - d[1]) / dw
+    a0 = _domain(_moes_hc_hertzian(*moes_groups(w, R, ep, ue, lub)), False)[0]
+    c = [a / a0 for a in ends]
+    return (c[0] - c[1]) / (2e-6 * w), 0.0
 
 
 def _derivative_wrt_load(sysm, P, H0, w, args, fac, path=None, guess=None, rtol=1e-10):
@@ -1220,7 +1256,8 @@ def solve_line_contact(
         extrapolated in the same way, since there the pair's Newton derivatives oscillate
         with the load, up to +-0.005 in the exponent; in the deepest part of the transition,
         Moes's Hertzian film within ``TRANSITION_H``, ``"auto"`` starts at 1025 nodes, as the
-        257-node partner of 513 is not yet in the asymptotic range for the derivative), and the
+        257-node partner of 513 is not yet in the asymptotic range for the derivative, and
+        at fewer, down to 513, over a factor ``TRANSITION_RAMP`` of that film outside it), and the
         lambda ratio from that h_min. x, p, h, p_max, traction and the approach are those of
         the ``n_nodes`` grid. ``grid_correction`` records the change of h_c. Not applied with
         ``method="plain"``, below 2 * 65 - 1 nodes, or when the coarse solve fails.
@@ -1279,8 +1316,7 @@ def solve_line_contact(
     n0 = MIN_AUTO_NODES if ue == 0.0 else nodes_needed(load_per_length, radius, e_prime, ue, lub)
     if ue != 0.0 and extrapolate:
         h_est = _moes_hc_hertzian(*moes_groups(load_per_length, radius, e_prime, ue, lub))
-        if TRANSITION_H[0] <= h_est <= TRANSITION_H[1]:
-            n0 = max(n0, TRANSITION_NODES)
+        n0 = max(n0, _transition_floor(h_est))
     n = n0
     st = previous._state if previous is not None else None
     if reuse_grid and st is not None and st.get("refined") and st["n"] > n:
@@ -1620,7 +1656,8 @@ def _solve(
         if reuse_grid:
             suits = 0.75 <= st["X"][0] / x_in <= 1.6 and 0.75 <= st["X"][-1] / x_out <= 1.6
         else:
-            suits = st["X"][0] == x_in and st["X"][-1] == x_out
+            Xn = _grid_nodes(x_in, x_out, n_nodes)
+            suits = st["X"][0] == Xn[0] and st["X"][-1] == Xn[-1]
         if suits and st["X"][1] - st["X"][0] <= required_spacing(h_est):
             X, Kpi = st["X"], st["Kpi"]
             P0 = st["P"]
@@ -1636,7 +1673,7 @@ def _solve(
             warm_starts.append((P0.copy(), _matched_h0(st, X, Kpi, P0, h_est)))
     if X is None:
         x_in, x_out = _domain(h_est, squeeze_only)
-        X = np.linspace(x_in, x_out, n_nodes)
+        X = _grid_nodes(x_in, x_out, n_nodes)
         Kpi = film_kernel(n_nodes, X[1] - X[0])
         if (
             previous is not None
@@ -1694,7 +1731,7 @@ def _solve(
     if sol is None and warm_starts and _grid is None:
         # the warm start failed: start afresh on the grid made for this regime
         x_in, x_out = _domain(h_est, squeeze_only)
-        X = np.linspace(x_in, x_out, n_nodes)
+        X = _grid_nodes(x_in, x_out, n_nodes)
         Kpi = film_kernel(n_nodes, X[1] - X[0])
         dx = X[1] - X[0]
     if sol is None:
