@@ -547,3 +547,16 @@ def test_transition_floor_has_no_step():
     floor = np.array([solver._transition_floor(x) for x in h])
     assert np.all(floor % 2 == 1)
     assert np.max(np.abs(np.diff(floor))) <= 2
+
+
+def test_refined_auto_grid_stops_at_the_largest(monkeypatch):
+    # a start on the transition ramp (M 2.5, U 1.2e-12: Moes's film 0.74 Hertz units, 1017
+    # nodes) doubled twice would pass MAX_AUTO_NODES (4065); with the solved film asking
+    # for the finest grid, "auto" ends there
+    lub = ehl.load_lubricant()
+    w, r, u, us = _dimensionless_point(2.5, 1.2e-12, 0.0, lub)
+    h_est = solver._moes_hc_hertzian(*solver.moes_groups(w, r, E_PRIME, u, lub))
+    assert solver.MIN_AUTO_NODES < solver._transition_floor(h_est) < solver.TRANSITION_NODES
+    monkeypatch.setattr(solver, "_film_nodes", lambda res: solver.MAX_AUTO_NODES)
+    res = ehl.solve_line_contact(w, r, E_PRIME, u, us, lub)
+    assert res.x.size == solver.MAX_AUTO_NODES

@@ -1329,7 +1329,9 @@ def solve_line_contact(
         need = _film_nodes(res)
         if need <= n or n >= MAX_AUTO_NODES:
             break
-        n = 2 * n - 1
+        # a start on the transition ramp (_transition_floor) is not 2^k + 1: doubled, it could
+        # pass the largest auto grid
+        n = min(2 * n - 1, MAX_AUTO_NODES)
         warm = res
     res._state["refined"] = n > n0
     return _pair_secant_exponent(res)
