@@ -22,7 +22,7 @@ def test_evaluator_matches_direct_solves_at_random_points(ev):
     # random flank-like points (fixed seed) inside the table and inside what the default case
     # reaches (p_H below 1 GPa, SRR up to 3), against the solver's defaults (the table's own
     # cells): h_c within 1 % (the target); the load exponent n = -d ln h_c/d ln w
-    # within 0.004 (0.0023 measured, 0.005 with the former SRR axis; K_oil = w L/(n h_c)
+    # within 0.004 (0.0012 measured, 0.005 with the former SRR axis; K_oil = w L/(n h_c)
     # within 0.4 % at the four points with n of 0.6-0.96; its relative error is unbounded
     # where n crosses zero, as at the first, in the piezoviscous-rigid regime; see the module
     # docstring)

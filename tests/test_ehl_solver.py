@@ -102,9 +102,9 @@ def _dimensionless_point(M, U, srr, lub, radius=0.02):
 def test_grid_error_is_second_order_and_extrapolation_removes_it():
     # M = 30 (p_H 1.05 GPa): one grid leaves h_c thin by ~ C dX^2; the Richardson pair of
     # 513 (+ 257) nodes then matches the pair of 1025 (+ 513) within 0.2 % in h_c; h_min, the
-    # film's minimum at the outlet constriction, within 0.6 % (the 513 pair's h_min moves by
-    # -0.5 to +0.25 % against the 2049 pair's over M 28-32 as the constriction passes the
-    # nodes, the 1025 pair's by 0.1 %)
+    # film's minimum at the outlet constriction, within 0.6 % (the 513 pair's h_min scatters
+    # by -0.5 to +0.25 % against the 2049 pair's over M 28-32, with x = 0 on a node or not,
+    # the 1025 pair's by 0.1 %)
     lub = ehl.load_lubricant()
     w, r, u, us = _dimensionless_point(30.0, 1e-11, 10.0, lub)
     args = (w, r, E_PRIME, u, us, lub)
@@ -177,10 +177,9 @@ def test_thick_film_load_exponent_at_the_sub_grid_boundary(monkeypatch):
     # 0.004 (0.0030 measured at M 0.03: the default's derivative follows the grid of cold
     # solves, whose inlet lengthens with the film; the reference's, nodes fixed in space,
     # leaves out the truncated inlet's share, 0.0035 in the rigid-isoviscous limit); at the
-    # second, one
-    # 513-node Newton derivative along nodes fixed in space at the sub-grid boundary is within
-    # 0.002 (measured 0.0014), with the boundary pinned to its node more than 0.006 off (the
-    # sawtooth)
+    # second, one 513-node Newton derivative along nodes fixed in space at the sub-grid boundary
+    # is within 0.002 (measured 0.0016), with the boundary pinned to its node more than 0.006
+    # off (the sawtooth)
     lub = ehl.load_lubricant()
     for point, check_single in (((0.264, 1.551e-12, 56.88), False), ((0.03, 1e-13, 0.0), True)):
         w, r_, u, us = _dimensionless_point(*point, lub)
@@ -208,8 +207,9 @@ def test_sub_grid_boundary_removes_the_sawtooth(monkeypatch):
     # M 0.93, U 9e-12 (piezoviscous-rigid transition), one 513-node grid fixed in space, loads
     # 1 % apart across a switch of the pinned outlet node (near +19 %; the next is near -15 %):
     # with the boundary at its sub-grid position the load exponent varies smoothly (second
-    # differences under 3e-4; measured 1e-4 over -30 to +40 %) and agrees with the difference
-    # quotient of the film it gives within 2e-4 (1e-4 measured); pinned to the node, it jumps
+    # differences under 3e-4; measured 1e-4 here, 5e-4 at steps of 2 % over -30 to +40 %) and
+    # agrees with the difference quotient of the film it gives within 2e-4 (1e-4 measured);
+    # pinned to the node, it jumps
     # (second differences over 3e-3; 5.5e-3 measured) and misses the difference quotient by up
     # to 1.7e-3
     lub = ehl.load_lubricant()
@@ -323,10 +323,10 @@ def test_film_stiffness_routes_agree(definition):
     "point, eps",
     [
         # thick film, M 0.26, SRR 57: the sub-grid boundary leaves no sawtooth for a small
-        # increment to catch (0.07 % measured at eps = 1e-3; +-10 % is 1 % off, the secant's
+        # increment to catch (0.002 % measured at eps = 1e-3; +-10 % is 1 % off, the secant's
         # curvature error)
         ((0.264, 1.551e-12, 56.88), 1e-3),
-        # heavy load, M 40.5, p_H 1.5 GPa: the pair's secants span w exp(+-0.15) (0.14 %
+        # heavy load, M 40.5, p_H 1.5 GPa: the pair's secants span w exp(+-0.15) (0.19 %
         # measured; at eps = 1e-3 the increment is 3.5 % off, the sawtooth)
         ((40.51, 2.32e-11, 0.9404), 0.15),
     ],
