@@ -42,13 +42,15 @@ def time_moves(panel, name, values):
     return walls, cpus
 
 
-def report(label, walls, cpus):
+def report(label, walls, cpus, baseline=False):
     target = TARGET_S.get(label[:2], 1.0)
     worst = max(cpus)
+    verdict = (
+        "baseline" if baseline else f"target {target:g} s: {'met' if worst <= target else 'MISSED'}"
+    )
     print(
         f"{label:<24} median {statistics.median(walls):6.2f} s wall, "
-        f"{statistics.median(cpus):6.2f} s processor, worst {worst:5.2f} s processor; "
-        f"target {target:g} s: {'met' if worst <= target else 'MISSED'}"
+        f"{statistics.median(cpus):6.2f} s processor, worst {worst:5.2f} s processor; {verdict}"
     )
     return statistics.median(cpus)
 
@@ -73,10 +75,10 @@ def main():
             "05 response": (
                 widgets.response_sliders(case),
                 "cam_speed_rpm",
-                [1500.0, 1800.0, 2500.0],
+                [1500.0, 1800.0, 2500.0, 4000.0],  # 4000 r/min: the slowest of the range
             ),
         }
-    print(f"vtlib {vtlib.__version__}: one slider move per row, three moves per view")
+    print(f"vtlib {vtlib.__version__}: one row per view, three or four slider moves each")
     medians = {}
     for label, (panel, name, values) in panels.items():
         medians[label] = report(label, *time_moves(panel, name, values))
@@ -92,7 +94,8 @@ def main():
     panel = panels["05 response"][0]
     with contextlib.redirect_stdout(io.StringIO()):
         widgets.control(panel, "cam_step_deg").value = 0.2
-    fine = report("05 response, 0.2 deg", *time_moves(panel, "cam_speed_rpm", [1500.0, 2000.0]))
+    moves = time_moves(panel, "cam_speed_rpm", [1500.0, 2000.0])
+    fine = report("05 response, 0.2 deg", *moves, baseline=True)
     print(f"ratio, 0.5 deg default against the 0.2 deg step: {medians['05 response'] / fine:.2f}")
 
 

@@ -289,7 +289,7 @@ def response_view(
 
 
 RESPONSE_STEPS_DEG = (1.0, 0.5, 0.2, 0.1)
-"""The cam steps [deg] the response panel offers: 0.5 by default (2-3.5 s a change on two idle
+"""The cam steps [deg] the response panel offers: 0.5 by default (1.2-1.7 s a change on two idle
 cores, benchmarks/sliders.py), 0.1 the notebooks' own step."""
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numba
 import numpy as np
 
 from vtlib import _validate as V
@@ -118,8 +119,10 @@ def moes_dimensionless_film(M, L):
     return a ** (1 / s)
 
 
+@numba.njit(cache=True, nogil=True)
 def moes_dimensionless_film_slope(M, L):
-    """(H, d ln H/d ln M) of :func:`moes_dimensionless_film` at fixed L, the slope exact."""
+    """(H, d ln H/d ln M) of :func:`moes_dimensionless_film` at fixed L, the slope exact
+    (compiled: the film evaluator's kernel calls it for every state)."""
     hri = 3.0 / M
     hei = 2.621 * M**-0.2
     r = hei / hri

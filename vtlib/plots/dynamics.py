@@ -417,7 +417,8 @@ def response_summary_figure(
         f"jump: {'yes' if values['jump'] else 'no'}, bounce: {'yes' if values['bounce'] else 'no'}",
     ]
     text.text(0.0, 1.0, "\n".join(lines), va="top", ha="left", fontsize=9, transform=text.transAxes)
-    fig.tight_layout()
+    # a fixed layout (its labels are fixed): tight_layout would cost a tenth of a second a move
+    fig.subplots_adjust(left=0.07, right=0.99, bottom=0.09, top=0.98, wspace=0.35, hspace=0.32)
     return fig, scalars_frame(values)
 
 

@@ -12,17 +12,16 @@ import json
 import math
 import zipfile
 import zlib
-from bisect import bisect_right
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+import numba
 import numpy as np
 
 from vtlib import _validate as V
 from vtlib._paths import data_path
 from vtlib.ehl.lubricant import Lubricant
 from vtlib.ehl.reference import (
-    _half_width,
     moes_dimensionless_film,
     moes_dimensionless_film_slope,
 )
@@ -135,15 +134,17 @@ class FilmEvaluator:
         self._srr_k = float(ax["SRR cluster"])
         self._n = [lnm.size, lnu.size, ax["SRR"][2]]
         # the M and U coordinates from their nodes; SRR uniform in its coordinate
-        self._lnm = lnm.tolist()
-        self._lnu = lnu.tolist()
+        # contiguous float arrays: the compiled kernel (_evaluate) reads them
+        self._lnm = np.ascontiguousarray(lnm)
+        self._lnu = np.ascontiguousarray(lnu)
         self._srr_dt = math.log1p(self._srr_k) / (self._n[2] - 1)
         self._m_fit_from = _refine_end(lnm, ax, "M")
-        self._m_width = np.diff(lnm).tolist()
-        # plain floats: numpy scalars would slow the lookup's arithmetic several fold
-        self._u_stencil = [
-            (tuple(map(float, m[1])), tuple(map(float, m[3]))) for m in _stencil_weights(lnu)
-        ]
+        self._m_width = np.diff(lnm)
+        # per U cell, the slope rows (1 and 3) of its stencil matrix (the value rows are unit
+        # vectors): shape (cells, 2, 4)
+        self._u_stencil = np.ascontiguousarray(
+            [(m[1], m[3]) for m in _stencil_weights(lnu)], dtype=float
+        )
         t = np.asarray(table, dtype=float)
         if t.shape != (len(FIELDS), *self._n) or min(self._n) < 3:
             raise ValueError(
@@ -151,11 +152,9 @@ class FilmEvaluator:
                 "(at least 3 points per axis)"
             )
         self.table = t
-        # flattened Python lists: scalar lookups without numpy overhead; the trilinear fields
-        # interleaved per node (h_min, p_max, traction, n_min at 4 k .. 4 k + 3)
-        self._tri = np.stack([t[k] for k in TRILINEAR_FIELDS], axis=-1).ravel().tolist()
-        self._s1 = self._n[2]
-        self._s0 = self._n[1] * self._n[2]
+        # the trilinear fields interleaved per node (h_min, p_max, traction, n_min at 4 k ..
+        # 4 k + 3), flattened
+        self._tri = np.stack([t[k] for k in TRILINEAR_FIELDS], axis=-1).ravel()
         lub = self.lubricant
         self._G = lub.alpha * self.e_prime
         # slope of g along ln M at the nodes, from the stored load exponent:
@@ -197,96 +196,13 @@ class FilmEvaluator:
 
     def _cells(self, c):
         """Cell indices, fractions and whether each coordinate was clamped."""
-        idx, frac, out = [], [], []
-        for k in range(3):
-            x = c[k]
-            o = False
-            if x < 0.0:
-                x, o = 0.0, True
-            elif x > self._n[k] - 1:
-                x, o = float(self._n[k] - 1), True
-            i = min(int(x), self._n[k] - 2)
-            idx.append(i)
-            frac.append(x - i)
-            out.append(o)
-        return idx, frac, out
-
-    def _lookup(self, idx, frac):
-        """Trilinear interpolation of h_min, p_max, traction and n_min (TRILINEAR_FIELDS)."""
-        i0, i1, i2 = idx
-        f0, f1, f2 = frac
-        s0, s1 = self._s0, self._s1
-        base = i0 * s0 + i1 * s1 + i2
-        g0, g1, g2 = 1.0 - f0, 1.0 - f1, 1.0 - f2
-        t = self._tri
-        a = b = c = d = 0.0
-        for off, wt in (
-            (0, g0 * g1 * g2),
-            (1, g0 * g1 * f2),
-            (s1, g0 * f1 * g2),
-            (s1 + 1, g0 * f1 * f2),
-            (s0, f0 * g1 * g2),
-            (s0 + 1, f0 * g1 * f2),
-            (s0 + s1, f0 * f1 * g2),
-            (s0 + s1 + 1, f0 * f1 * f2),
-        ):
-            k = 4 * (base + off)
-            a += wt * t[k]
-            b += wt * t[k + 1]
-            c += wt * t[k + 2]
-            d += wt * t[k + 3]
-        return a, b, c, d
+        i0, i1, i2, f0, f1, f2, o0, o1, o2 = _cells(c[0], c[1], c[2], *self._n)
+        return (i0, i1, i2), (f0, f1, f2), (o0, o1, o2)
 
     def _hermite_g(self, idx, frac):
-        """g = ln(h_c/h_c,Moes) and g_s = ln(h_s/h_c,Moes) with their derivatives along ln M:
-        (g, dg/d ln M, g_s, dg_s/d ln M). Quintic Hermite along M with the nodal values, the
-        nodal slopes from the solver's load exponents and the nodal curvatures that make it
-        C3 (:func:`_c3_curvatures`); along U the cubic Hermite of three-point slopes
-        (Catmull-Rom where the spacing is uniform), Catmull-Rom along SRR (both padded)."""
-        u = frac[1]
-        u2 = u * u
-        u3 = u2 * u
-        hu = (2.0 * u3 - 3.0 * u2 + 1.0, u3 - 2.0 * u2 + u, -2.0 * u3 + 3.0 * u2, u3 - u2)
-        # the value rows of the stencil matrix are unit vectors: only the slope rows enter
-        (a0, a1, a2, _), (_, d1, d2, d3) = self._u_stencil[idx[1]]
-        b = (
-            hu[1] * a0,
-            hu[0] + hu[1] * a1 + hu[3] * d1,
-            hu[1] * a2 + hu[2] + hu[3] * d2,
-            hu[3] * d3,
-        )
-        w = _catmull_rom(frac[2])[0]
-        i0, i1, i2 = idx
-        # the cell's two M rows at this (U, SRR): value, slope, curvature of g, then of g_s,
-        # from the 4 x 4 (U, SRR) stencil of each row (padded axes: the stencil starts at idx)
-        block = self._hermite[i0 : i0 + 2, i1 : i1 + 4, i2 : i2 + 4]
-        p, q_ = (np.array(b) @ (np.array(w) @ block)).tolist()
-        width = self._m_width[idx[0]]
-        t = frac[0]
-        t2 = t * t
-        t3 = t2 * t
-        t4 = t3 * t
-        t5 = t4 * t
-        # the quintic's basis and its t-derivative
-        e0 = 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5
-        e1 = t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5
-        e2 = 0.5 * t2 - 1.5 * t3 + 1.5 * t4 - 0.5 * t5
-        e3 = 0.5 * t3 - t4 + 0.5 * t5
-        e4 = -4.0 * t3 + 7.0 * t4 - 3.0 * t5
-        e5 = 10.0 * t3 - 15.0 * t4 + 6.0 * t5
-        f0 = -30.0 * t2 + 60.0 * t3 - 30.0 * t4
-        f1 = 1.0 - 18.0 * t2 + 32.0 * t3 - 15.0 * t4
-        f2 = t - 4.5 * t2 + 6.0 * t3 - 2.5 * t4
-        f3 = 1.5 * t2 - 4.0 * t3 + 2.5 * t4
-        f4 = -12.0 * t2 + 28.0 * t3 - 15.0 * t4
-        ww = width * width
-        out = []
-        for j in (0, 3):
-            g0, s0, k0 = p[j], p[j + 1] * width, p[j + 2] * ww
-            g1, s1, k1 = q_[j], q_[j + 1] * width, q_[j + 2] * ww
-            out.append(e0 * g0 + e1 * s0 + e2 * k0 + e3 * k1 + e4 * s1 + e5 * g1)
-            out.append((f0 * (g0 - g1) + f1 * s0 + f2 * k0 + f3 * k1 + f4 * s1) / width)
-        return out
+        """g = ln(h_c/h_c,Moes) and g_s = ln(h_s/h_c,Moes) with their derivatives along ln M
+        (:func:`_hermite_g`)."""
+        return _hermite_g(self._hermite, self._u_stencil, self._m_width, *idx, *frac)
 
     def evaluate(self, load_per_length, radius, entrainment_velocity, sliding_velocity=0.0):
         """Film state for scalars (SI): w [N/m], R [m], u_e [m/s], u_s [m/s].
@@ -335,59 +251,187 @@ class FilmEvaluator:
             u = self.entrainment_floor
             flags.append("entrainment floor")
         us = abs(float(sliding_velocity))
-        U = self._eta0 * u / (ep * R)
-        wp = w / (ep * R)
-        M = wp / math.sqrt(2.0 * U)
-        L = self._G * (2.0 * U) ** 0.25
-        srr = us / u
-        top = self.srr_top(U)
-        slide_clamped = srr > top
-        if slide_clamped:
-            srr = top
-        cm = _coordinate(math.log(M), self._lnm)
-        rigid = cm < 0.0
-        M_eval = M
+        (hc, hs, h_min, p_max, mu, n_c, n_s, n_min, rigid, clamped) = _evaluate(
+            w, R, u, us, ep, self._eta0, self._G, self._srr_a, self._srr_b, self._srr_c,
+            self._srr_k, self._srr_dt, self._lnm, self._lnu, self._n[0], self._n[1],
+            self._n[2], self._m_width, self._u_stencil, self._hermite, self._tri, P_CAP,
+        )  # fmt: skip
         if rigid:
-            M_eval = math.exp(self._lnm[0])
             flags.append("rigid-isoviscous")
-        c = (
-            max(cm, 0.0),
-            _coordinate(math.log(U), self._lnu),
-            math.log1p(self._srr_k * srr / top) / self._srr_dt,
-        )
-        idx, frac, out = self._cells(c)
-        g, dg, gs, dgs = self._hermite_g(idx, frac)
-        lmin, lpmax, mu, n_min = self._lookup(idx, frac)
-        b = _half_width(w, R, ep)  # w, R, E' checked above
-        p_h = 2.0 * w / (math.pi * b)
-        if (out[0] and cm > 0.0) or out[1] or out[2] or slide_clamped or p_h > P_CAP:
+        if clamped:
             flags.append("clamped")
-        # h_c = R sqrt(2U) H_Moes(M, L) exp(g), h_s likewise with g_s
-        H, dlnH = moes_dimensionless_film_slope(M_eval, L)
-        h_moes = R * math.sqrt(2.0 * U) * H
-        hc = h_moes * math.exp(g)
-        hs = h_moes * math.exp(gs)
-        if rigid:
-            hc *= M_eval / M
-            hs *= M_eval / M
-            n_c = n_s = n_min = 1.0
-        else:
-            n_c = -(dlnH + (0.0 if out[0] else dg))
-            n_s = -(dlnH + (0.0 if out[0] else dgs))
-        h_min = hc * math.exp(lmin)
         if max(hc, hs) > VALID_FILM_RATIO * R or u > VALID_SPEED:
             flags.append("outside validity")
         return FilmState(
             h_c=hc,
             dh_c_dw=-n_c * hc / w,
             h_min=h_min,
-            p_max=p_h * math.exp(lpmax),
+            p_max=p_max,
             traction_per_length=math.copysign(mu * w, float(sliding_velocity)),
             flag=", ".join(flags),
             h_s=hs,
             dh_s_dw=-n_s * hs / w,
             dh_min_dw=-n_min * h_min / w,
         )
+
+
+# ---------------------------------------------------------------- the compiled kernel
+# evaluate() runs for every film state of a simulation (two to three per step): its arithmetic
+# is compiled once (numba, cached beside the module) and reads the evaluator's arrays
+
+
+@numba.njit(cache=True, nogil=True)
+def _coordinate(x, nodes):
+    """Fractional node index of log value ``x`` on the ascending log ``nodes`` (an array),
+    continued linearly beyond the end cells."""
+    i = min(max(np.searchsorted(nodes, x, side="right") - 1, 0), nodes.size - 2)
+    return i + (x - nodes[i]) / (nodes[i + 1] - nodes[i])
+
+
+@numba.njit(cache=True, nogil=True)
+def _cell(x, n):
+    """Cell index, fraction and whether the coordinate ``x`` was clamped to [0, n - 1]."""
+    out = False
+    if x < 0.0:
+        x, out = 0.0, True
+    elif x > n - 1:
+        x, out = float(n - 1), True
+    i = min(int(x), n - 2)
+    return i, x - i, out
+
+
+@numba.njit(cache=True, nogil=True)
+def _cells(c0, c1, c2, n0, n1, n2):
+    """Cell indices, fractions and clamp flags of the three coordinates."""
+    i0, f0, o0 = _cell(c0, n0)
+    i1, f1, o1 = _cell(c1, n1)
+    i2, f2, o2 = _cell(c2, n2)
+    return i0, i1, i2, f0, f1, f2, o0, o1, o2
+
+
+@numba.njit(cache=True, nogil=True)
+def _trilinear(tri, s0, s1, i0, i1, i2, f0, f1, f2):
+    """Trilinear interpolation of h_min, p_max, traction and n_min (TRILINEAR_FIELDS)."""
+    base = i0 * s0 + i1 * s1 + i2
+    g0, g1, g2 = 1.0 - f0, 1.0 - f1, 1.0 - f2
+    out = np.zeros(4)
+    for a in range(2):
+        wa = f0 if a else g0
+        for b in range(2):
+            wb = wa * (f1 if b else g1)
+            for c in range(2):
+                wt = wb * (f2 if c else g2)
+                k = 4 * (base + a * s0 + b * s1 + c)
+                for m in range(4):
+                    out[m] += wt * tri[k + m]
+    return out[0], out[1], out[2], out[3]
+
+
+@numba.njit(cache=True, nogil=True)
+def _hermite_g(hermite, u_stencil, m_width, i0, i1, i2, f0, f1, f2):
+    """g = ln(h_c/h_c,Moes) and g_s = ln(h_s/h_c,Moes) with their derivatives along ln M:
+    (g, dg/d ln M, g_s, dg_s/d ln M). Quintic Hermite along M with the nodal values, the
+    nodal slopes from the solver's load exponents and the nodal curvatures that make it
+    C3 (:func:`_c3_curvatures`); along U the cubic Hermite of three-point slopes
+    (Catmull-Rom where the spacing is uniform), Catmull-Rom along SRR (both padded)."""
+    u = f1
+    u2 = u * u
+    u3 = u2 * u
+    hu0 = 2.0 * u3 - 3.0 * u2 + 1.0
+    hu1 = u3 - 2.0 * u2 + u
+    hu2 = -2.0 * u3 + 3.0 * u2
+    hu3 = u3 - u2
+    # the value rows of the stencil matrix are unit vectors: only the slope rows enter
+    st = u_stencil[i1]
+    bu = np.empty(4)
+    bu[0] = hu1 * st[0, 0]
+    bu[1] = hu0 + hu1 * st[0, 1] + hu3 * st[1, 1]
+    bu[2] = hu1 * st[0, 2] + hu2 + hu3 * st[1, 2]
+    bu[3] = hu3 * st[1, 3]
+    t2 = f2 * f2
+    t3 = t2 * f2
+    ws = np.empty(4)  # Catmull-Rom along SRR (_catmull_rom)
+    ws[0] = 0.5 * (-t3 + 2.0 * t2 - f2)
+    ws[1] = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0)
+    ws[2] = 0.5 * (-3.0 * t3 + 4.0 * t2 + f2)
+    ws[3] = 0.5 * (t3 - t2)
+    # the cell's two M rows at this (U, SRR): value, slope, curvature of g, then of g_s,
+    # from the 4 x 4 (U, SRR) stencil of each row (padded axes: the stencil starts at idx)
+    rows = np.zeros((2, 6))
+    for r in range(2):
+        for j in range(4):
+            for k in range(4):
+                wt = bu[j] * ws[k]
+                for m in range(6):
+                    rows[r, m] += wt * hermite[i0 + r, i1 + j, i2 + k, m]
+    width = m_width[i0]
+    t = f0
+    t2 = t * t
+    t3 = t2 * t
+    t4 = t3 * t
+    t5 = t4 * t
+    # the quintic's basis and its t-derivative
+    e0 = 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5
+    e1 = t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5
+    e2 = 0.5 * t2 - 1.5 * t3 + 1.5 * t4 - 0.5 * t5
+    e3 = 0.5 * t3 - t4 + 0.5 * t5
+    e4 = -4.0 * t3 + 7.0 * t4 - 3.0 * t5
+    e5 = 10.0 * t3 - 15.0 * t4 + 6.0 * t5
+    d0 = -30.0 * t2 + 60.0 * t3 - 30.0 * t4
+    d1 = 1.0 - 18.0 * t2 + 32.0 * t3 - 15.0 * t4
+    d2 = t - 4.5 * t2 + 6.0 * t3 - 2.5 * t4
+    d3 = 1.5 * t2 - 4.0 * t3 + 2.5 * t4
+    d4 = -12.0 * t2 + 28.0 * t3 - 15.0 * t4
+    ww = width * width
+    out = np.empty(4)
+    for q in range(2):
+        j = 3 * q
+        g0, s0, k0 = rows[0, j], rows[0, j + 1] * width, rows[0, j + 2] * ww
+        g1, s1, k1 = rows[1, j], rows[1, j + 1] * width, rows[1, j + 2] * ww
+        out[2 * q] = e0 * g0 + e1 * s0 + e2 * k0 + e3 * k1 + e4 * s1 + e5 * g1
+        out[2 * q + 1] = (d0 * (g0 - g1) + d1 * s0 + d2 * k0 + d3 * k1 + d4 * s1) / width
+    return out[0], out[1], out[2], out[3]
+
+
+@numba.njit(cache=True, nogil=True)
+def _evaluate(w, R, u, us, ep, eta0, G, srr_a, srr_b, srr_c, srr_k, srr_dt, lnm, lnu,
+              n0, n1, n2, m_width, u_stencil, hermite, tri, p_cap):  # fmt: skip
+    """The film at w [N/m] > 0, R [m], |u_e| [m/s] (floored), |u_s| [m/s] from the table's
+    arrays: (h_c, h_s, h_min, p_max, traction coefficient, n_c, n_s, n_min, rigid, clamped)
+    (FilmEvaluator.evaluate says what each means)."""
+    U = eta0 * u / (ep * R)
+    M = w / (ep * R) / math.sqrt(2.0 * U)
+    L = G * (2.0 * U) ** 0.25
+    srr = us / u
+    top = srr_c / math.sqrt(srr_a + (U * srr_b) ** 2)  # FilmEvaluator.srr_top
+    slide_clamped = srr > top
+    if slide_clamped:
+        srr = top
+    cm = _coordinate(math.log(M), lnm)
+    rigid = cm < 0.0
+    M_eval = math.exp(lnm[0]) if rigid else M
+    i0, i1, i2, f0, f1, f2, o0, o1, o2 = _cells(
+        max(cm, 0.0), _coordinate(math.log(U), lnu), math.log1p(srr_k * srr / top) / srr_dt,
+        n0, n1, n2,
+    )  # fmt: skip
+    g, dg, gs, dgs = _hermite_g(hermite, u_stencil, m_width, i0, i1, i2, f0, f1, f2)
+    lmin, lpmax, mu, n_min = _trilinear(tri, n1 * n2, n2, i0, i1, i2, f0, f1, f2)
+    p_h = math.sqrt(w * ep / (2.0 * math.pi * R))  # Hertz (reference.hertz_line_contact)
+    clamped = (o0 and cm > 0.0) or o1 or o2 or slide_clamped or p_h > p_cap
+    # h_c = R sqrt(2U) H_Moes(M, L) exp(g), h_s likewise with g_s
+    H, dlnH = moes_dimensionless_film_slope(M_eval, L)
+    h_moes = R * math.sqrt(2.0 * U) * H
+    hc = h_moes * math.exp(g)
+    hs = h_moes * math.exp(gs)
+    if rigid:
+        hc *= M_eval / M
+        hs *= M_eval / M
+        n_c = n_s = n_min = 1.0
+    else:
+        n_c = -(dlnH + (0.0 if o0 else dg))
+        n_s = -(dlnH + (0.0 if o0 else dgs))
+    return (hc, hs, hc * math.exp(lmin), p_h * math.exp(lpmax), mu, n_c, n_s, n_min, rigid,
+            clamped)  # fmt: skip
 
 
 def _catmull_rom(t):
@@ -516,13 +560,6 @@ def _refine_end(ln_nodes, ax, key):
     if ref is None:
         return ln_nodes.size - 1
     return int(np.argmin(np.abs(ln_nodes - math.log(ref[1]))))
-
-
-def _coordinate(x, nodes):
-    """Fractional node index of log value ``x`` on the ascending log ``nodes`` (a list),
-    continued linearly beyond the end cells."""
-    i = min(max(bisect_right(nodes, x) - 1, 0), len(nodes) - 2)
-    return i + (x - nodes[i]) / (nodes[i + 1] - nodes[i])
 
 
 def _slope_difference_weights(ln_nodes):
