@@ -346,9 +346,10 @@ def test_contact_force_never_negative_and_frame_consistent(run_1500, case):
     )  # fmt: skip
     # below the jump speed the main event repeats. The valve lash chatters on the base
     # circle after the closing impact (it closes at about 12, 67 and 99 deg at 0.01-0.03
-    # m/s); those light impacts repeat only to a few per cent of their force, so the run's
-    # periodicity error, which takes in the seat force over the whole cycle, stays at 3e-3 to
-    # 9e-3 over 8 cycles and the run is not reported periodic (docs/model.md section 6)
+    # m/s); those light impacts settle slowly and whether they lock in within the cycle limit
+    # is sensitive to round-off (this run: periodic after 4 cycles; with rounding changes of
+    # 1e-11 in the film it stayed at 3e-3 to 9e-3 over 8), so the test asks only what repeats
+    # either way (docs/model.md section 6)
     before, last = run_1500.cycle_frames[-2:]
     force = last["contact force [N]"]
     change = float((force - before["contact force [N]"]).abs().max() / force.max())
