@@ -17,16 +17,6 @@ from vtlib.ehl.reference import SQUEEZE_CYLINDER_COEFFICIENT, rigid_squeeze_film
 
 
 @pytest.fixture(scope="module")
-def case():
-    return vtlib.load_case()
-
-
-@pytest.fixture(scope="module")
-def dyn(case):
-    return dynamics.prepare(case)
-
-
-@pytest.fixture(scope="module")
 def run_2000(dyn):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

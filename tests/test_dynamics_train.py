@@ -8,19 +8,8 @@ import warnings
 import numpy as np
 import pytest
 
-import vtlib
 from vtlib import dynamics
 from vtlib.dynamics.newmark import OPEN, NewmarkContactIntegrator
-
-
-@pytest.fixture(scope="module")
-def case():
-    return vtlib.load_case()
-
-
-@pytest.fixture(scope="module")
-def dyn(case):
-    return dynamics.prepare(case)
 
 
 @pytest.fixture(scope="module")

@@ -35,3 +35,22 @@ def test_check_command_compares_with_direct_solves(capsys):
     states = np.array(cycle_states(CASE, ev, 2000.0, force="rigid-train"))
     assert len(states) > 100 and np.all(states[:, 0] > 0.0), "the EHL regime's loaded angles"
     assert np.all(np.abs(states[:, 2]) > ev.entrainment_floor), "above the entrainment floor"
+
+
+def test_simulated_cycle_states_are_the_evaluator_states_the_simulation_used():
+    """With load sharing the simulation evaluates the film at (w/gamma, gamma R, u_e/gamma^2,
+    u_s/gamma): the audit finds each EHL-regime step's film state among the evaluator's calls
+    (by h_c R, which the scaling keeps), so every state it returns is one the law used."""
+    ev = film_evaluator(CASE.lubricant, CASE.train.cam_tappet.e_prime)
+    frame = vtlib.simulate(CASE, cam_speed_rpm=2300.0, cam_step_deg=1.0, warn=False).frame
+    regime = vtlib.studies.ehl_regime(frame) & np.isfinite(frame["K_oil [N/m]"].to_numpy())
+    shared = (frame.loc[regime, "asperity load share [-]"] > 1e-6).sum()
+    states = cycle_states(CASE, ev, 2300.0, cam_step_deg=1.0)
+    assert shared > 0, "the cycle has load-sharing steps (gamma > 1) to find"
+    assert len(states) >= 0.95 * regime.sum(), (
+        f"{len(states)} of {regime.sum()} EHL-regime steps found among the evaluator's calls"
+    )
+    products = sorted(ev.evaluate(*s).h_c * s[1] for s in states)
+    wanted = frame.loc[regime, "h_c [m]"] * frame.loc[regime, "radius of curvature [m]"]
+    near = np.min(np.abs(np.log(products)[:, None] - np.log(wanted.to_numpy())[None, :]), axis=1)
+    assert near.max() <= 1e-4, "each found state gives its step's h_c R (to the sharing's step)"

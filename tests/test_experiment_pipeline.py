@@ -6,13 +6,7 @@ import math
 import numpy as np
 import pytest
 
-import vtlib
 from vtlib import experiment
-
-
-@pytest.fixture(scope="module")
-def case():
-    return vtlib.load_case()
 
 
 def test_with_damping_and_pivot_sets_both_parameters(case):

@@ -8,19 +8,8 @@ import warnings
 import numpy as np
 import pytest
 
-import vtlib
 from vtlib import dynamics
 from vtlib.dynamics.friction import TappetBore, camshaft_friction
-
-
-@pytest.fixture(scope="module")
-def case():
-    return vtlib.load_case()
-
-
-@pytest.fixture(scope="module")
-def dyn(case):
-    return dynamics.prepare(case)
 
 
 def _run(dyn, rpm, step=0.2, **kw):

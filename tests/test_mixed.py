@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 from scipy import integrate, optimize
 
-import vtlib
 from vtlib import ehl
 from vtlib.ehl import mixed
 from vtlib.ehl.mixed import LoadSharing, Roughness
@@ -18,11 +17,6 @@ def _gt_quad(lam, n=2.5):
     """F_n(lambda) by adaptive quadrature of the Gaussian integral (independent of the code)."""
     f = lambda s: (s - lam) ** n * math.exp(-0.5 * s * s) / math.sqrt(2 * math.pi)  # noqa: E731
     return integrate.quad(f, lam, np.inf, epsabs=0.0, epsrel=1e-12, limit=200)[0]
-
-
-@pytest.fixture(scope="module")
-def case():
-    return vtlib.load_case()
 
 
 @pytest.fixture(scope="module")

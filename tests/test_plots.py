@@ -11,14 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-import vtlib  # noqa: E402
 from vtlib import beams, dynamics, plots  # noqa: E402
 from vtlib.plots import readable  # noqa: E402
-
-
-@pytest.fixture(scope="module")
-def case():
-    return vtlib.load_case()
 
 
 @pytest.fixture(autouse=True)

@@ -13,13 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from ipywidgets import fixed, interactive  # noqa: E402
 
-import vtlib  # noqa: E402
 from vtlib import beams, contact, modal, widgets  # noqa: E402
-
-
-@pytest.fixture(scope="module")
-def case():
-    return vtlib.load_case()
 
 
 @pytest.fixture(scope="module")

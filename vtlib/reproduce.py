@@ -41,10 +41,12 @@ r/min, the simulation's default step) and the jump-speed search of notebook 05's
 QUICK = {
     "speeds_rpm": (500, 1000, 1500, 2000, 2500, 3000, 3500, 4000),
     "cam_step_deg": 0.5,
+    "max_cycles": 4,
     "jump_tolerance_rpm": 100.0,
     "jump_cam_step_deg": 0.5,
 }
-"""Run-wide settings of ``--quick``: eight speeds at a 0.5 degree step, the jump speed to
+"""Run-wide settings of ``--quick``: eight speeds at a 0.5 degree step, at most four cycles a
+run (the spread of a run that does not repeat is then over cycles 2-4), the jump speed to
 100 r/min at 0.5 degrees; each figure's own quick settings are in the registry."""
 
 
@@ -130,6 +132,19 @@ class Run:
                 self.memo["case"] = load_case()
         return self.memo["case"]
 
+    def _cycles(self):
+        """The run's cycle limit as a keyword of the sweeps' simulations (none: theirs, or a
+        stand-in ``simulate`` that takes no such keyword)."""
+        import inspect
+
+        limit = self.settings.get("max_cycles")
+        if limit is None or (
+            self.simulate is not None
+            and "max_cycles" not in inspect.signature(self.simulate).parameters
+        ):
+            return {}
+        return {"max_cycles": limit}
+
     def sweep(self):
         """The speed sweep with and without the oil film (computed once per run)."""
         if "sweep" not in self.memo:
@@ -142,6 +157,7 @@ class Run:
                 progress=self.progress,
                 max_workers=self.max_workers,
                 cam_step_deg=self.settings["cam_step_deg"],
+                **self._cycles(),
                 **kw,
             )
         return self.memo["sweep"]
@@ -170,6 +186,7 @@ class Run:
                     progress=self.progress,
                     max_workers=self.max_workers,
                     cam_step_deg=self.settings["cam_step_deg"],
+                    **self._cycles(),
                     **kw,
                     **law,
                 )
@@ -309,7 +326,7 @@ def registry() -> list[FigureSpec]:
         FigureSpec("05_speed", nb[5],
                    "Peak and lowest event contact force against cam speed, jump speed marked",
                    p + "dynamics:speed_figure", inputs=("case", "jump_speed_rpm"),
-                   quick={"cam_step_deg": 0.5}),
+                   quick={"cam_step_deg": 0.5, "max_cycles": 4}),
         FigureSpec("05_step_convergence", nb[5],
                    "Contact force above the jump speed for three cam steps",
                    p + "dynamics:step_convergence_figure", inputs=("case", "jump_speed_rpm"),
@@ -657,7 +674,7 @@ def main(argv=None) -> int:
     parser.add_argument(
         "--quick",
         action="store_true",
-        help="coarser runs: 8 speeds at a 0.5 degree cam step (within 2 min)",
+        help="coarser runs: 8 speeds, 0.5 degree cam step, at most 4 cycles a run (within 2 min)",
     )
     parser.add_argument(
         "--only", nargs="+", metavar="NAME", help="only the figures whose names start with these"

@@ -243,6 +243,7 @@ def speed_figure(
     cam_step_deg=0.2,
     jump_speed_rpm=None,
     jump_tolerance_rpm=JUMP_SEARCH["tolerance_rpm"],
+    max_cycles=None,
 ):
     """Peak and lowest contact force over the main event (kinematic lift above 10 % of its
     maximum) against cam speed, with the jump speed marked.
@@ -251,6 +252,7 @@ def speed_figure(
     ----------
     jump_speed_rpm : float or None  [r/min]  None: found by ``JUMP_SEARCH`` at this figure's
         cam step and ``jump_tolerance_rpm``
+    max_cycles : int or None  the runs' cycle limit (None: the simulation's)
 
     Returns
     -------
@@ -263,8 +265,9 @@ def speed_figure(
     speeds = np.asarray(cam_speeds_rpm, dtype=float)
     peaks, lows = [], []
     for rpm in speeds:
+        limit = {} if max_cycles is None else {"max_cycles": max_cycles}
         f = dynamics.simulate(
-            dynamics=prepared, cam_speed_rpm=rpm, cam_step_deg=cam_step_deg, warn=False
+            dynamics=prepared, cam_speed_rpm=rpm, cam_step_deg=cam_step_deg, warn=False, **limit
         ).frame
         kin = f["kinematic valve lift [m]"]
         event = kin > 0.1 * kin.max()

@@ -297,11 +297,20 @@ def cycle_states(case, ev, cam_speed_rpm, force="simulated", cam_step_deg=CYCLE_
     from vtlib.ehl.cycle import cycle
 
     if force == "simulated":
-        calls = {}
+        from vtlib.dynamics.contact_law import REVERSAL_FLOOR
+        from vtlib.ehl.evaluator.lookup import FilmEvaluator
+
+        # the simulation's own evaluator: the same table, floored at |u_e| as the default law
+        # floors it (the reversal on), so that the run is the default run
+        sim = FilmEvaluator(ev.table, ev.header, entrainment_floor=REVERSAL_FLOOR)
+        keys, calls = [], []
 
         def recorder(w, R, ue, us):
-            s = ev.evaluate(w, R, ue, us)
-            calls[s.h_c] = (w, R, abs(ue), abs(us))
+            s = sim.evaluate(w, R, ue, us)
+            # with load sharing the film is evaluated at (w/gamma, gamma R, ...) and the frame
+            # holds gamma h_c at the kinematic R: h_c R is the same product in both
+            keys.append(s.h_c * R)
+            calls.append((w, R, abs(ue), abs(us)))
             return s
 
         frame = dynamics.simulate(
@@ -312,8 +321,18 @@ def cycle_states(case, ev, cam_speed_rpm, force="simulated", cam_step_deg=CYCLE_
             warn=False,
         ).frame
         regime = studies.ehl_regime(frame) & np.isfinite(frame["K_oil [N/m]"].to_numpy())
-        # each step's film is the evaluator's state of its last call: found by its h_c
-        return [calls[h] for h in frame.loc[regime, "h_c [m]"].to_numpy()]
+        # each step's film is the evaluator's state of one of its calls, found by h_c R: to
+        # round-off, or to the sharing's last step in ln gamma_1 taken on the film image's
+        # tangent (below mixed.LINEAR_STEP, 3e-5); steps whose film is not an evaluator state
+        # (the reversal's squeeze film) have no match and are left out
+        f = frame.loc[regime]
+        wanted = f["h_c [m]"].to_numpy() * f["radius of curvature [m]"].to_numpy()
+        order = np.argsort(keys)
+        ks = np.asarray(keys)[order]
+        at = np.clip(np.searchsorted(ks, wanted), 1, len(ks) - 1)
+        near = np.where(np.abs(ks[at - 1] - wanted) < np.abs(ks[at] - wanted), at - 1, at)
+        found = np.abs(ks[near] / wanted - 1.0) <= 1e-4
+        return [calls[order[i]] for i in near[found]]
     if force != "rigid-train":
         raise ValueError(f"force = {force!r}: 'simulated' or 'rigid-train'")
     g = case.train.cam_tappet
