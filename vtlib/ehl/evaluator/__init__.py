@@ -13,8 +13,9 @@ coordinate (zero slope at SRR = 0); dh_c/dw is the derivative of that interpolan
 is consistent with h_c; the other fields are trilinear. Speed, load and radius are axes:
 only another oil or E' needs a rebuild (``python -m vtlib.ehl.evaluator build``).
 
-Accuracy against direct solves: h_c within 0.5 %, K_oil within 1 % at random points (up to
-2.8 % between the nodes, 1.3 % over simulated cycles; docs/numerics.md, re-measured by
+Accuracy against direct solves: h_s and h_c within 0.5 %; K_oil(h_s), the default law's,
+median 0.1-0.3 %, worst 2-4 % over simulated cycles (5.6 % between the nodes), K_oil(h_c)
+within 1.1 % over the cycles (docs/numerics.md, re-measured by
 ``python -m vtlib.ehl.evaluator check``).
 
 Modules: ``lookup`` (:class:`FilmEvaluator`, :func:`film_evaluator`), ``build``
