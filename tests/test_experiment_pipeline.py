@@ -20,7 +20,7 @@ def test_with_damping_and_pivot_sets_both_parameters(case):
     assert case.train.damping_ratio != 0.08, "the case itself is left unchanged"
 
 
-@pytest.mark.filterwarnings("ignore:time step")  # the 1 degree step is coarse on purpose
+@pytest.mark.filterwarnings("ignore:time step")  # the step check: the notebook prints it
 def test_the_pipeline_recovers_the_lag_of_the_synthetic_record(case, tmp_path):
     path = experiment.synthetic_record(case, tmp_path, n_cycles=4)
     assert "synthetic" in path.name
@@ -30,7 +30,11 @@ def test_the_pipeline_recovers_the_lag_of_the_synthetic_record(case, tmp_path):
     # the simulation at the record's own parameters: only the lag and the noise differ
     truth = experiment.with_damping_and_pivot(case, experiment.SYNTHETIC_TRUTH)
     match = experiment.compare_with_simulation(
-        measurement, truth, cam_step_deg=1.0, n_points=360, cutoff_order=40.0
+        measurement,
+        truth,
+        cam_step_deg=experiment.SYNTHETIC_CAM_STEP_DEG,
+        n_points=360,
+        cutoff_order=40.0,
     )
     # within a tenth of the 1 degree grid step (the noise is 3 % of the peak per sample)
     assert math.degrees(match.lag) == pytest.approx(experiment.SYNTHETIC_LAG_DEG, abs=0.1)

@@ -1115,6 +1115,13 @@ SYNTHETIC_LAG_DEG = 4.2
 SYNTHETIC_SPEED_RPM = 1500.0
 """The synthetic example's camshaft speed [r/min], below the default train's jump speed."""
 
+SYNTHETIC_CAM_STEP_DEG = 0.2
+"""The synthetic example's simulation step [deg], of the record and of the fit: at 1500 r/min
+the run repeats at 0.2 deg (three cycles) and its filtered stress follows the two parameters
+smoothly; at 1 deg it does not repeat and a 2 % change of the pivot stiffness moves the stress
+more than a 10 % change (0.30 % against 0.17 % of the peak), so a fit there misses the truth by
+tens of its own standard uncertainties."""
+
 
 def with_damping_and_pivot(case, params):
     """``case`` with ``params["damping_ratio"]`` and the pivot bearing stiffness (both
@@ -1134,7 +1141,7 @@ def synthetic_record(
     folder,
     *,
     cam_speed_rpm=SYNTHETIC_SPEED_RPM,
-    cam_step_deg=1.0,
+    cam_step_deg=SYNTHETIC_CAM_STEP_DEG,
     n_points=360,
     n_cycles=8,
     lag_deg=SYNTHETIC_LAG_DEG,
@@ -1217,6 +1224,8 @@ __all__ = [
     "compare_with_simulation",
     "SYNTHETIC_TRUTH",
     "SYNTHETIC_LAG_DEG",
+    "SYNTHETIC_SPEED_RPM",
+    "SYNTHETIC_CAM_STEP_DEG",
     "with_damping_and_pivot",
     "synthetic_record",
 ]

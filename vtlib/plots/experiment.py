@@ -133,7 +133,7 @@ def pushrod_stress_figure(
     measurement_path=None,
     cam_speed_rpm=None,
     youngs_modulus=None,
-    cam_step_deg=1.0,
+    cam_step_deg=experiment.SYNTHETIC_CAM_STEP_DEG,
     n_points=360,
     cutoff_order=40.0,
 ):
@@ -149,7 +149,7 @@ def pushrod_stress_figure(
         example, ``vtlib.experiment.synthetic_record(case, ...)`` at ``SYNTHETIC_SPEED_RPM``.
     cam_speed_rpm : float, optional  [r/min]  for a record whose header does not state it
     youngs_modulus : float, optional  [Pa]  for a strain record without it in its header
-    cam_step_deg : float  [deg]  the simulation's step
+    cam_step_deg : float  [deg]  the simulation's step (of the synthetic record too)
     n_points : int  grid points per revolution of the cycle average
     cutoff_order : float  [1/rev]  the low-pass filter's cut-off
 
