@@ -3,11 +3,21 @@
 import math
 
 import numpy as np
+import pytest
 
 import vtlib
 from vtlib.ehl.evaluator import film_evaluator
 from vtlib.ehl.evaluator.__main__ import main
-from vtlib.ehl.evaluator.check import _state, compare, cycle_states, midcell_points, report
+from vtlib.ehl.evaluator.build import _solve_point
+from vtlib.ehl.evaluator.check import (
+    _state,
+    compare,
+    cycle_states,
+    midcell_points,
+    random_errors,
+    reference_grid,
+    report,
+)
 from vtlib.ehl.evaluator.lookup import axis_nodes
 
 CASE = vtlib.load_case()
@@ -54,3 +64,23 @@ def test_simulated_cycle_states_are_the_evaluator_states_the_simulation_used():
     wanted = frame.loc[regime, "h_c [m]"] * frame.loc[regime, "radius of curvature [m]"]
     near = np.min(np.abs(np.log(products)[:, None] - np.log(wanted.to_numpy())[None, :]), axis=1)
     assert near.max() <= 1e-4, "each found state gives its step's h_c R (to the sharing's step)"
+
+
+def test_random_audit_on_a_given_grid_is_the_solve_on_that_grid(capsys):
+    """``--reference-nodes``: the direct answer is the solver's on that grid (or the contact's
+    a-priori need where finer), not its default grid; a grid outside 513-4097 is refused."""
+    ev = film_evaluator(CASE.lubricant, CASE.train.cam_tappet.e_prime)
+    f = random_errors(ev, 1, seed=3, n_nodes=1025)
+    d = f.iloc[0]
+    args = (d["M [-]"], d["U [-]"], d["SRR [-]"], ev.lubricant, ev.e_prime)
+    fixed, _ = _solve_point(*args, R=d["radius [m]"], n_nodes=1025)
+    assert fixed.x.size >= 1025, "the reference solved on at least the given grid"
+    assert d["h_s direct [m]"] == pytest.approx(fixed.h_s, rel=1e-12), "the given grid's h_s"
+    assert f.attrs["nodes"] == 1025, "the frame records its reference grid"
+    main(
+        ["check", "--points", "random", "--count", "1", "--seed", "3", "--reference-nodes", "1025"]
+    )
+    assert "direct solves on 1025 nodes" in capsys.readouterr().out, "the report names the grid"
+    for bad in (257, 8193, 1025.0, "fine"):
+        with pytest.raises(ValueError, match="reference nodes"):
+            reference_grid(bad)

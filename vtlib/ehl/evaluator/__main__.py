@@ -2,8 +2,9 @@
 
 - ``build``: the table for the default case's oil and E' (``vtlib.load_case()``), written to
   ``data/ehl_film_table.npz`` with its measured error at random points in its header;
-- ``check --points random|midcells|cycles``: the evaluator against direct solves
-  (``vtlib.ehl.evaluator.check``).
+- ``check --points random|midcells|cycles [--reference-nodes auto|N]``: the evaluator
+  against direct solves (``vtlib.ehl.evaluator.check``), on the solver's own grid or on N
+  nodes.
 
 Run with ``OPENBLAS_NUM_THREADS=1`` (numpy is loaded before this module runs): on two shared
 cores a threaded LU of the Newton matrix is slower, and the committed table was built so.
@@ -11,6 +12,18 @@ cores a threaded LU of the Newton matrix is slower, and the committed table was 
 
 import argparse
 import json
+
+
+def _nodes(text):
+    """--reference-nodes: 'auto' or a whole number of nodes (check.reference_grid)."""
+    from vtlib.ehl.evaluator.check import reference_grid
+
+    try:
+        return reference_grid(text if text == "auto" else int(text))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: 'auto' or a whole number of grid nodes, 513 to 4097"
+        ) from None
 
 
 def main(argv=None):
@@ -33,6 +46,13 @@ def main(argv=None):
     ap.add_argument("--speeds", type=float, nargs="+", help="cycles: cam speeds [r/min]")
     ap.add_argument("--case", default=None, help="check: a case folder (default: data/)")
     ap.add_argument("--workers", type=int, default=2, help="processes (default 2)")
+    ap.add_argument(
+        "--reference-nodes",
+        type=_nodes,
+        default="auto",
+        help="check: the direct solves' grid, 'auto' (default: the table's own cells) or a "
+        "node count up to 4097 (grid-converged load exponents; about 25 s a point at 4097)",
+    )
     a = ap.parse_args(argv)
 
     from vtlib.case import load_case
@@ -62,6 +82,7 @@ def main(argv=None):
         speeds_rpm=a.speeds,
         force=a.force,
         workers=a.workers,
+        reference_nodes=a.reference_nodes,
     )
 
 

@@ -10,6 +10,11 @@ defaults, the table's own cells) at the same state:
 - ``cycles``: the film states of the default case's cam cycles, simulated or with the
   rigid-train force (:func:`cycle_states`).
 
+The direct solves are the solver's defaults (``"auto"``: the grid the table's cells were solved
+on) or, with ``reference_nodes`` (``--reference-nodes``), a fixed finer grid: the solver's own
+grid error in the load exponents, a few tenths of a percent at most points and up to 2-3 % in
+thin elastic films on 513 nodes, then no longer counts against the evaluator.
+
 Each is stated for the default film definition, the film's share of the approach h_s and
 K_oil = -L/(dh_s/dw) = L w/(n_s h_s) (docs/model.md section 5.1), and for the central film h_c
 and its K_oil = L w/(n h_c), a named alternative whose relative error is unbounded where
@@ -28,7 +33,7 @@ import pandas as pd
 
 from vtlib.ehl.evaluator.build import TABLE_NODES, _hertz_pressure, _solve_point
 from vtlib.ehl.evaluator.lookup import P_CAP, axis_nodes, srr_nodes
-from vtlib.ehl.solver import EHLConvergenceError, solve_line_contact
+from vtlib.ehl.solver import MAX_NODES, EHLConvergenceError, nodes_needed, solve_line_contact
 
 N_FLOOR = 0.1  # |n| below which K_oil's relative error is not stated
 SIMULATED_SPEEDS_RPM = (300.0, 1300.0, 2300.0, 3200.0, 4000.0)
@@ -77,6 +82,7 @@ def random_errors(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
     """
     if isinstance(n_points, bool) or not isinstance(n_points, int) or n_points < 1:
         raise ValueError(f"n_points = {n_points!r} (-): a whole number of points, at least 1")
+    n_nodes = reference_grid(n_nodes)
     rng = np.random.default_rng(seed)
     ax = ev.header["axes"]
     lub, ep = ev.lubricant, ev.e_prime
@@ -104,7 +110,7 @@ def random_errors(ev, n_points=30, seed=1, n_nodes=TABLE_NODES):
         row["own difference [-]"] = abs(fd - s.dh_c_dw) / abs(s.h_c / w)
         rows.append(row)
     frame = pd.DataFrame(rows)
-    frame.attrs.update(seed=seed, skipped=skipped)
+    frame.attrs.update(seed=seed, skipped=skipped, nodes=n_nodes)
     return frame
 
 
@@ -242,28 +248,49 @@ def _state(ev, M, U, srr):
     return M * math.sqrt(2.0 * U) * ep * R, R, u, srr * u
 
 
+def reference_grid(n_nodes):
+    """``n_nodes`` checked as the direct solves' grid: "auto" (the solver's choice, the
+    table's own cells) or a whole number of nodes from 513 to the solver's MAX_NODES."""
+    if n_nodes == "auto":
+        return n_nodes
+    if isinstance(n_nodes, bool) or not isinstance(n_nodes, (int, np.integer)):
+        raise ValueError(
+            f"reference nodes = {n_nodes!r} (-): 'auto' or a whole number of grid nodes, "
+            f"513 to {MAX_NODES}"
+        )
+    if not 513 <= n_nodes <= MAX_NODES:
+        raise ValueError(
+            f"reference nodes = {n_nodes} (-): the direct solves' grid takes 513 to "
+            f"{MAX_NODES} nodes, or 'auto'"
+        )
+    return int(n_nodes)
+
+
 def _direct(task):
-    """Cold direct solves (h_c, dh_c/dw) at states (None where a solve does not converge)."""
-    states, lub, ep = task
+    """Cold direct solves (h_c, dh_c/dw) at states (None where a solve does not converge);
+    on a given grid, or the contact's a-priori need where that is finer."""
+    states, lub, ep, n_nodes = task
     out = []
     for w, R, ue, us in states:
+        n = n_nodes if n_nodes == "auto" else max(n_nodes, nodes_needed(w, R, ep, ue, lub))
         try:
-            r = solve_line_contact(w, R, ep, ue, us, lub)
+            r = solve_line_contact(w, R, ep, ue, us, lub, n_nodes=n)
             out.append(_films(r))
         except EHLConvergenceError:
             out.append(None)
     return out
 
 
-def compare(ev, states, workers=2):
+def compare(ev, states, workers=2, n_nodes=TABLE_NODES):
     """The evaluator against cold direct solves at states (w [N/m], R [m], u_e [m/s],
     u_s [m/s]), one row each (DataFrame); states below the entrainment floor (a rule, not an
     interpolation) and solves that do not converge are left out and counted in
-    ``frame.attrs``."""
+    ``frame.attrs``. ``n_nodes``: the direct solves' grid (:func:`reference_grid`)."""
+    n_nodes = reference_grid(n_nodes)
     states = [tuple(map(float, s)) for s in states]
     kept = [s for s in states if abs(s[2]) >= ev.entrainment_floor]
     n_tasks = max(1, min(len(kept), 8 * workers))
-    tasks = [(kept[i::n_tasks], ev.lubricant, ev.e_prime) for i in range(n_tasks)]
+    tasks = [(kept[i::n_tasks], ev.lubricant, ev.e_prime, n_nodes) for i in range(n_tasks)]
     if workers > 1:
         with ProcessPoolExecutor(max_workers=workers) as pool:
             parts = list(pool.map(_direct, tasks))
@@ -282,7 +309,7 @@ def compare(ev, states, workers=2):
         M = w / (ep * R) / math.sqrt(2.0 * U)
         rows.append(_row(ev, M, U, abs(us / ue), w, R, r, ev.evaluate(w, R, ue, us)))
     frame = pd.DataFrame(rows)
-    frame.attrs.update(floor=len(states) - len(kept), skipped=failed)
+    frame.attrs.update(floor=len(states) - len(kept), skipped=failed, nodes=n_nodes)
     return frame
 
 
@@ -427,23 +454,28 @@ def check(
     speeds_rpm=None,
     force="simulated",
     workers=2,
+    reference_nodes=TABLE_NODES,
 ):
     """Print the evaluator's errors against direct solves for one set of ``points``
-    ("random", "midcells" or "cycles"; the module docstring) and return their frames."""
+    ("random", "midcells" or "cycles"; the module docstring) and return their frames.
+    ``reference_nodes``: the direct solves' grid (:func:`reference_grid`)."""
+    reference_nodes = reference_grid(reference_nodes)
+    against = "" if reference_nodes == "auto" else f", direct solves on {reference_nodes} nodes"
     t0 = time.perf_counter()
     frames = {}
     if points == "random":
-        f = random_errors(ev, count, seed)
-        frames[f"random points (seed {seed})"] = f
-        print(report(f"{count} random points (seed {seed})", f))
+        f = random_errors(ev, count, seed, n_nodes=reference_nodes)
+        label = f"{count} random points (seed {seed}{against})"
+        frames[label] = f
+        print(report(label, f))
         print(
             "  dh_c_dw against a central difference of the evaluator's own h_c: within "
             f"{f['own difference [-]'].max():.1g} in n"
         )
     elif points == "midcells":
         for key, pts in midcell_points(ev).items():
-            f = compare(ev, [_state(ev, *p) for p in pts], workers)
-            label = f"between the {key} nodes (the other two axes on nodes)"
+            f = compare(ev, [_state(ev, *p) for p in pts], workers, reference_nodes)
+            label = f"between the {key} nodes (the other two axes on nodes{against})"
             frames[label] = f
             print(report(label, f), flush=True)
     elif points == "cycles":
@@ -453,8 +485,8 @@ def check(
             case = load_case()
         default = SIMULATED_SPEEDS_RPM if force == "simulated" else RIGID_TRAIN_SPEEDS_RPM
         for rpm in speeds_rpm or default:
-            f = compare(ev, cycle_states(case, ev, rpm, force), workers)
-            label = f"{rpm:.0f} r/min cycle ({force} force), the EHL regime's angles"
+            f = compare(ev, cycle_states(case, ev, rpm, force), workers, reference_nodes)
+            label = f"{rpm:.0f} r/min cycle ({force} force{against}), the EHL regime's angles"
             frames[label] = f
             print(report(label, f), flush=True)
     else:
