@@ -48,6 +48,18 @@ REGIME_SHADES = {
 cycle plot; full film and dry are left clear."""
 
 
+def regime_handles(frame, regimes=tuple(REGIME_SHADES)):
+    """Legend patches of the shaded regimes (``REGIME_SHADES``) that ``frame`` holds."""
+    if "regime" not in frame.columns:
+        return []
+    reg = set(frame["regime"].to_numpy())
+    return [
+        plt.Rectangle((0, 0), 1, 1, color=REGIME_SHADES[n][0], alpha=REGIME_SHADES[n][1], label=n)
+        for n in regimes
+        if n in reg
+    ]
+
+
 def draw_regimes(ax, frame, regimes=tuple(REGIME_SHADES), legend=False):
     """Shade the cam angles of each regime (``REGIME_SHADES``) of a simulation frame.
 
@@ -58,16 +70,13 @@ def draw_regimes(ax, frame, regimes=tuple(REGIME_SHADES), legend=False):
     x = frame.index.to_numpy(dtype=float)
     reg = frame["regime"].to_numpy()
     half = 0.5 * (x[1] - x[0]) if x.size > 1 else 0.0
-    handles = []
     for name in regimes:
         colour, alpha = REGIME_SHADES[name]
         on = reg == name
-        if not on.any():
-            continue
         edges = np.flatnonzero(np.diff(np.concatenate([[0], on.astype(int), [0]])))
         for start, stop in zip(edges[::2], edges[1::2], strict=True):
             ax.axvspan(x[start] - half, x[stop - 1] + half, color=colour, alpha=alpha, lw=0)
-        handles.append(plt.Rectangle((0, 0), 1, 1, color=colour, alpha=alpha, label=name))
+    handles = regime_handles(frame, regimes)
     if legend and handles:
         ax.legend(handles=handles, fontsize=7, loc="upper left", title="regime",
                   title_fontsize=7)  # fmt: skip
@@ -119,6 +128,10 @@ def draw_response(results, labels=None, xlim=(90.0, 270.0), rigid_force=None, ax
         if k == 0:
             for ax in axes:
                 draw_regimes(ax, f)
+    if all(not np.isfinite(r.frame["h_c [m]"].to_numpy()).any() for r in results):
+        axes[3].set_ylim(0.0, 1.0)  # dry runs only: an empty panel says why
+        axes[3].text(0.5, 0.5, "dry contact: no oil film", ha="center", va="center",
+                     transform=axes[3].transAxes, fontsize=9, color="0.4")  # fmt: skip
     axes[0].set_ylabel("contact force [N]")
     axes[1].set_ylabel("valve lift [mm]\n(dotted: kinematic)")
     axes[2].set_ylabel("DTE [µm]")
@@ -420,6 +433,10 @@ def response_summary_figure(
         f"jump: {'yes' if values['jump'] else 'no'}, bounce: {'yes' if values['bounce'] else 'no'}",
     ]
     text.text(0.0, 1.0, "\n".join(lines), va="top", ha="left", fontsize=9, transform=text.transAxes)
+    handles = regime_handles(f)
+    if handles:  # the key to the panels' shading
+        text.legend(handles=handles, loc="lower left", fontsize=8, ncols=2, frameon=False,
+                    title="shaded: the regime", title_fontsize=8, alignment="left")  # fmt: skip
     # a fixed layout (its labels are fixed): tight_layout would cost a tenth of a second a move
     fig.subplots_adjust(left=0.07, right=0.99, bottom=0.09, top=0.98, wspace=0.35, hspace=0.32)
     return fig, scalars_frame(values)
