@@ -14,9 +14,10 @@ is consistent with h_c; the other fields are trilinear. Speed, load and radius a
 only another oil or E' needs a rebuild (``python -m vtlib.ehl.evaluator build``).
 
 Accuracy against direct solves: h_s and h_c within 0.5 %; K_oil(h_s), the default law's,
-median 0.1-0.3 %, worst 2-4 % over simulated cycles (5.6 % between the nodes), K_oil(h_c)
-within 1.1 % over the cycles (docs/numerics.md, re-measured by
-``python -m vtlib.ehl.evaluator check``).
+median 0.1-0.3 %, worst 2-4 % over simulated cycles (5.6 % between the nodes; at random
+points 2 % against grid-converged solves), K_oil(h_c) within 1.1 % over the cycles
+(docs/numerics.md, re-measured by ``python -m vtlib.ehl.evaluator check``, with
+``--reference-nodes 4097`` against grid-converged solves).
 
 Modules: ``lookup`` (:class:`FilmEvaluator`, :func:`film_evaluator`), ``build``
 (``build_table``, ``save_table``), ``check`` (``measure_error`` and the audits).
