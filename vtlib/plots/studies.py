@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from vtlib import studies
-from vtlib.plots.dynamics import draw_regimes
+from vtlib.plots.dynamics import draw_regimes, regime_handles
 from vtlib.plots.modes import draw_compliance_budget
 from vtlib.plots.readable import styled
 
@@ -262,7 +262,7 @@ def cycle_figure(
     """
     films = films or tuple(sweep.critical)
     fig, axes = plt.subplots(
-        len(quantities), 1, figsize=(7.5, 1.6 * len(quantities) + 0.8), sharex=True, squeeze=False
+        len(quantities), 1, figsize=(9.5, 1.6 * len(quantities) + 0.8), sharex=True, squeeze=False
     )
     stiffness = {q: [] for q in quantities}
     for film in films:
@@ -286,7 +286,15 @@ def cycle_figure(
         draw_regimes(ax, shaded)
         ax.grid(True, alpha=0.3)
         ax.set_xlim(*window_deg)
-    axes[0, 0].legend(fontsize="small", loc="upper right")
+    # beside the panels, not over the curves; the key to the shading below the lines' entries
+    handles, _ = axes[0, 0].get_legend_handles_labels()
+    shades = regime_handles(shaded)
+    for h in shades:
+        h.set_label(f"shaded: {h.get_label()}")
+    axes[0, 0].legend(
+        handles=handles + shades, fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0),
+        borderaxespad=0.0,
+    )  # fmt: skip
     axes[0, 0].set_title(f"One cycle at {cam_speed_rpm:.0f} r/min")
     axes[-1, 0].set_xlabel("cam angle [deg] (nose at 180)")
     fig.tight_layout()
