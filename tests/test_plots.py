@@ -106,3 +106,19 @@ def test_engineering_units_of_a_table():
     assert shown["h_min [nm]"].tolist() == [35.0, 95.7]
     html = readable.styled(frame).to_html()
     assert "95.7" in html and "h_min [nm]" in html
+
+
+def test_the_shaded_regimes_have_a_key_and_a_dry_film_panel_says_why(case):
+    """Notebook 05's slider view: every regime shaded on its panels is named in the key of its
+    text panel, and nothing else; a dry run's film panel says there is no film."""
+    fig, _ = plots.dynamics.response_summary_figure(case, 2000.0, oil_film=True, cam_step_deg=0.5)
+    text = fig.axes[-1]
+    named = {t.get_text() for t in text.get_legend().get_texts()}
+    frame = dynamics.simulate(
+        case, 2000.0, 0.5, max_cycles=4, max_bisection=plots.dynamics.SLIDER_BISECTION, warn=False
+    ).frame
+    shaded = set(frame["regime"]) & set(plots.dynamics.REGIME_SHADES)
+    assert shaded and named == shaded, f"the key {named} names the shaded regimes {shaded}"
+    fig, _ = plots.dynamics.response_summary_figure(case, 2000.0, oil_film=False, cam_step_deg=0.5)
+    film_panel = fig.axes[3]
+    assert any("no oil film" in t.get_text() for t in film_panel.texts), "the dry film panel"

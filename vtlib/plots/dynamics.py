@@ -48,13 +48,16 @@ REGIME_SHADES = {
 cycle plot; full film and dry are left clear."""
 
 
-def regime_handles(frame, regimes=tuple(REGIME_SHADES)):
-    """Legend patches of the shaded regimes (``REGIME_SHADES``) that ``frame`` holds."""
+def regime_handles(frame, regimes=tuple(REGIME_SHADES), prefix=""):
+    """Legend patches of the shaded regimes (``REGIME_SHADES``) that ``frame`` holds, each
+    labelled ``prefix`` + its name."""
     if "regime" not in frame.columns:
         return []
     reg = set(frame["regime"].to_numpy())
     return [
-        plt.Rectangle((0, 0), 1, 1, color=REGIME_SHADES[n][0], alpha=REGIME_SHADES[n][1], label=n)
+        plt.Rectangle(
+            (0, 0), 1, 1, color=REGIME_SHADES[n][0], alpha=REGIME_SHADES[n][1], label=prefix + n
+        )
         for n in regimes
         if n in reg
     ]
@@ -173,6 +176,18 @@ def response_figure(case, cam_speed_rpm=1500.0, cam_step_deg=0.1):
     rigid = dynamics.rigid_train_force(case, theta, cam_speed_rpm, prepared)
     fig, axes = plt.subplots(len(PANELS), 1, figsize=(8, 9), sharex=True)
     draw_response(runs, rigid_force=[rigid, rigid], axes=axes)
+    # the runs and the key to the shading (the oil film run's regimes) above the panels, clear
+    # of the curves
+    handles, _ = axes[0].get_legend_handles_labels()
+    axes[0].legend(
+        handles=handles + regime_handles(runs[0].frame, prefix="shaded: "),
+        fontsize=8,
+        loc="lower center",
+        bbox_to_anchor=(0.5, 1.02),
+        ncols=3,
+        borderaxespad=0.0,
+        frameon=False,
+    )
     fig.tight_layout()
     data = pd.concat(
         {("oil film" if r.settings.oil_film else "dry"): r.frame for r in runs}, names=["run"]

@@ -288,13 +288,13 @@ def cycle_figure(
         ax.set_xlim(*window_deg)
     # beside the panels, not over the curves; the key to the shading below the lines' entries
     handles, _ = axes[0, 0].get_legend_handles_labels()
-    shades = regime_handles(shaded)
-    for h in shades:
-        h.set_label(f"shaded: {h.get_label()}")
     axes[0, 0].legend(
-        handles=handles + shades, fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0),
+        handles=handles + regime_handles(shaded, prefix="shaded: "),
+        fontsize="small",
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
         borderaxespad=0.0,
-    )  # fmt: skip
+    )
     axes[0, 0].set_title(f"One cycle at {cam_speed_rpm:.0f} r/min")
     axes[-1, 0].set_xlabel("cam angle [deg] (nose at 180)")
     fig.tight_layout()
