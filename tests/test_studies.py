@@ -420,6 +420,33 @@ def test_run_warnings_are_collected_and_summarised_once():
     assert set(sweep.warnings) == {(2500.0, True), (3000.0, True)}
 
 
+def test_step_warnings_can_be_left_to_the_step_note_and_others_are_still_given():
+    """``step_warning=False`` (the notebooks, which print ``step_note()``): the runs' step-check
+    warnings are kept in ``sweep.warnings`` but not given as a warning; any other warning still
+    is."""
+    import warnings
+
+    import vtlib
+
+    case = vtlib.load_case()
+    kw = dict(cam_step_deg=1.0, progress=False, max_workers=1, oil_film=True)
+    with pytest.warns(UserWarning, match="1 of 1 runs gave warnings.*time step"):
+        studies.speed_sweep(case, [1500.0], **kw)
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        sweep = studies.speed_sweep(case, [1500.0], step_warning=False, **kw)
+    assert not [w for w in record if "speed_sweep" in str(w.message)], "no step warning given"
+    assert any("time step" in m for m in sweep.warnings[(1500.0, True)]), "kept in the sweep"
+    assert sweep.step_note() is not None, "and stated by the step note"
+    with pytest.warns(UserWarning, match="2 of 3 runs gave warnings.*step too coarse"):
+        studies.speed_sweep(
+            CASE, [1000.0, 2500.0, 3000.0], simulate=_warning_simulate, max_workers=1,
+            progress=False, oil_film=True, step_warning=False,
+        )  # fmt: skip
+    with pytest.raises(ValueError, match="step_warning"):
+        studies.speed_sweep(case, [1500.0], step_warning="no", **kw)
+
+
 def test_parallel_sweep_of_the_real_simulation_equals_the_serial_runs():
     import warnings
 

@@ -402,6 +402,9 @@ def _run_point(simulate, case, cam_speed_rpm, oil_film, kwargs, summary_options=
         "periodicity_error": float(getattr(result, "periodicity_error", math.nan)),
         "converged": bool(getattr(result, "converged", True)),
         "warnings": messages,
+        "step message": (
+            f"UserWarning: {result.step_warning}" if getattr(result, "step_warning", None) else None
+        ),
         "spread": cycle_spread(frames, **(summary_options or {})),
         "step": _step_entry(result),
     }
@@ -632,6 +635,7 @@ def speed_sweep(
     speed_fraction=EHL_SPEED_FRACTION,
     max_log_slope=3.0,
     min_separated_deg=None,
+    step_warning=True,
     **simulate_kwargs,
 ) -> SpeedSweep:
     """Simulate the train over a range of cam speeds, with and without the oil film.
@@ -667,6 +671,10 @@ def speed_sweep(
         event; the ramps' lash take-up impacts are not a jump), else from its ``separation``
         column.
         Default ``min_separated_deg``: 0 (any angle) for a jump, 5 degrees for a separation.
+    step_warning : bool
+        Whether the runs' step-check warnings enter the one warning the sweep gives (default
+        True). False where the caller states :meth:`SpeedSweep.step_note` instead, as the
+        notebooks do: their other warnings are still given; all stay in ``SpeedSweep.warnings``.
     **simulate_kwargs
         Passed to every simulation (e.g. ``cam_step_deg=0.2``).
 
@@ -688,6 +696,7 @@ def speed_sweep(
     if min_separated_deg is not None:
         v.non_negative("min_separated_deg", min_separated_deg, "deg")
     v.boolean("progress", progress)
+    v.boolean("step_warning", step_warning)
     if max_workers is not None:
         v.integer("max_workers", max_workers, 1)
     if simulate is not None and not callable(simulate):
@@ -766,10 +775,15 @@ def speed_sweep(
         rows.append(row)
         spreads.append({"cam_speed [rpm]": n, "oil_film": film, **r["spread"]})
     caught = {key: r["warnings"] for key, r in results.items() if r["warnings"]}
-    if caught:
-        (n0, f0), first = next((k, v) for k, v in sorted(caught.items()))
+    given = {  # without the step checks where the caller states the step note instead
+        key: shown
+        for key, r in results.items()
+        if (shown := tuple(m for m in r["warnings"] if step_warning or m != r["step message"]))
+    }
+    if given:
+        (n0, f0), first = next((k, v) for k, v in sorted(given.items()))
         warnings.warn(
-            f"speed_sweep: {len(caught)} of {len(tasks)} runs gave warnings (all in "
+            f"speed_sweep: {len(given)} of {len(tasks)} runs gave warnings (all in "
             f"SpeedSweep.warnings); at {n0:g} r/min, oil_film={f0}: {first[0]}",
             UserWarning,
             stacklevel=2,
