@@ -822,6 +822,7 @@ def speed_sweep(
         "oil_film": films,
         "simulate": getattr(simulate, "__module__", "") + "." + getattr(simulate, "__name__", ""),
         "simulate_kwargs": dict(simulate_kwargs),
+        "step_warning": step_warning,
         "force_fraction": force_fraction,
         "speed_fraction": speed_fraction,
         "max_log_slope": max_log_slope,

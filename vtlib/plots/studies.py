@@ -507,6 +507,7 @@ def surge_comparison_figure(
         grid,
         progress=progress,
         max_workers=max_workers,
+        step_warning=sweep.settings.get("step_warning", True),  # as the given sweep's
         **kwargs,
     )
     count = case.train.spring.element_count
