@@ -19,11 +19,9 @@ def _nodes(text):
     from vtlib.ehl.evaluator.check import reference_grid
 
     try:
-        return reference_grid(text if text == "auto" else int(text))
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"{text!r}: 'auto' or a whole number of grid nodes, 513 to 4097"
-        ) from None
+        return reference_grid(int(text) if text.isdigit() else text)
+    except ValueError as e:  # its message names the valid range
+        raise argparse.ArgumentTypeError(str(e)) from None
 
 
 def main(argv=None):
@@ -51,7 +49,7 @@ def main(argv=None):
         type=_nodes,
         default="auto",
         help="check: the direct solves' grid, 'auto' (default: the table's own cells) or a "
-        "node count up to 4097 (grid-converged load exponents; about 25 s a point at 4097)",
+        "node count (4097: grid-converged load exponents, about 25 s a point)",
     )
     a = ap.parse_args(argv)
 

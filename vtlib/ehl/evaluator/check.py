@@ -33,7 +33,13 @@ import pandas as pd
 
 from vtlib.ehl.evaluator.build import TABLE_NODES, _hertz_pressure, _solve_point
 from vtlib.ehl.evaluator.lookup import P_CAP, axis_nodes, srr_nodes
-from vtlib.ehl.solver import MAX_NODES, EHLConvergenceError, nodes_needed, solve_line_contact
+from vtlib.ehl.solver import (
+    MAX_NODES,
+    MIN_AUTO_NODES,
+    EHLConvergenceError,
+    nodes_needed,
+    solve_line_contact,
+)
 
 N_FLOOR = 0.1  # |n| below which K_oil's relative error is not stated
 SIMULATED_SPEEDS_RPM = (300.0, 1300.0, 2300.0, 3200.0, 4000.0)
@@ -250,18 +256,19 @@ def _state(ev, M, U, srr):
 
 def reference_grid(n_nodes):
     """``n_nodes`` checked as the direct solves' grid: "auto" (the solver's choice, the
-    table's own cells) or a whole number of nodes from 513 to the solver's MAX_NODES."""
+    table's own cells) or a whole number of nodes from the solver's MIN_AUTO_NODES to its
+    MAX_NODES."""
     if n_nodes == "auto":
         return n_nodes
     if isinstance(n_nodes, bool) or not isinstance(n_nodes, (int, np.integer)):
         raise ValueError(
             f"reference nodes = {n_nodes!r} (-): 'auto' or a whole number of grid nodes, "
-            f"513 to {MAX_NODES}"
+            f"{MIN_AUTO_NODES} to {MAX_NODES}"
         )
-    if not 513 <= n_nodes <= MAX_NODES:
+    if not MIN_AUTO_NODES <= n_nodes <= MAX_NODES:
         raise ValueError(
-            f"reference nodes = {n_nodes} (-): the direct solves' grid takes 513 to "
-            f"{MAX_NODES} nodes, or 'auto'"
+            f"reference nodes = {n_nodes} (-): the direct solves' grid takes {MIN_AUTO_NODES} "
+            f"to {MAX_NODES} nodes, or 'auto'"
         )
     return int(n_nodes)
 
