@@ -545,15 +545,15 @@ def test_a_spring_that_closes_beyond_its_solid_length_is_refused(case):
 def test_step_check_names_the_step_that_resolves(dyn, law):
     # a fixed cam step is a longer time step at a lower speed
     rpm = 1000.0
+
+    def run(cam_step_deg, **kw):
+        return dynamics.simulate(
+            dynamics=dyn, cam_speed_rpm=rpm, cam_step_deg=cam_step_deg, law=law, max_cycles=1,
+            min_cycles=1, **kw,
+        )  # fmt: skip
+
     with pytest.warns(UserWarning, match="cam step of"):
-        r = dynamics.simulate(
-            dynamics=dyn,
-            cam_speed_rpm=rpm,
-            cam_step_deg=0.1,
-            law=law,
-            max_cycles=1,
-            min_cycles=1,
-        )
+        r = run(0.1)
     step = r.resolved_step_deg
     assert step < 0.1
     f_top = max(f for f in r.natural_frequencies_hz if f <= r.settings.cutoff_frequency_hz)
@@ -563,19 +563,16 @@ def test_step_check_names_the_step_that_resolves(dyn, law):
     )
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the named step resolves it: no warning
-        fine = dynamics.simulate(
-            dynamics=dyn,
-            cam_speed_rpm=rpm,
-            cam_step_deg=0.999 * step,
-            law=law,
-            max_cycles=1,
-            min_cycles=1,
-        )
+        fine = run(0.999 * step)
+        # a notebook's runs leave the check to its one note: no warning, the message kept
+        quiet = run(0.1, step_warning=False)
+    assert quiet.step_warning == r.step_warning
     # one note for a notebook's runs instead of a warning per run; none where all resolve
     note = dynamics.step_note([r, fine])
     assert note.startswith("1 of 2 runs (cam step 0.1 deg)"), note
-    assert f"up to {1.0 / (20 * r.settings.time_step):.0f}-" in note, "the resolved frequency"
+    assert f"up to {1.0 / (20 * r.settings.time_step):.0f} Hz" in note, "the resolved frequency"
     assert dynamics.step_note([fine]) is None
+    assert dynamics.step_note([quiet]).startswith("The run (cam step 0.1 deg) resolves")
 
 
 @pytest.mark.parametrize(

@@ -35,7 +35,9 @@ def test_the_pipeline_recovers_the_lag_of_the_synthetic_record(case, tmp_path):
         cam_step_deg=experiment.SYNTHETIC_CAM_STEP_DEG,
         n_points=360,
         cutoff_order=40.0,
+        step_warning=False,
     )
+    assert match.simulation.step_warning, "the step check kept with the run compared"
     # within a tenth of the 1 degree grid step (the noise is 3 % of the peak per sample)
     assert math.degrees(match.lag) == pytest.approx(experiment.SYNTHETIC_LAG_DEG, abs=0.1)
     assert match.comparison.correlation > 0.99, "the same model: only noise between them"

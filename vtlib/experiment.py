@@ -1037,6 +1037,7 @@ class SimulationMatch:
     comparison : Comparison  of ``filtered`` and ``simulated``
     cam_speed_rpm : float  [r/min]  the simulation's
     cutoff_order : float  [1/rev]
+    simulation : SimulationResult  the run compared (its step check: ``step_warning``)
     """
 
     average: CycleAverage
@@ -1046,6 +1047,7 @@ class SimulationMatch:
     comparison: Comparison
     cam_speed_rpm: float
     cutoff_order: float
+    simulation: object = None
 
 
 def compare_with_simulation(
@@ -1057,6 +1059,7 @@ def compare_with_simulation(
     n_points=720,
     cutoff_order=40.0,
     simulate=None,
+    step_warning=True,
 ):
     """Average a measurement, simulate the case at its speed, and compare them like with like.
 
@@ -1074,6 +1077,9 @@ def compare_with_simulation(
     n_points : int  grid points per revolution of the average
     cutoff_order : float  [1/rev]
     simulate : callable, optional  default ``vtlib.dynamics.simulate``
+    step_warning : bool
+        Passed to the simulation: False leaves its step check to the match's
+        ``simulation.step_warning`` (``vtlib.dynamics.step_note`` gives it once for a notebook).
 
     Returns
     -------
@@ -1086,7 +1092,7 @@ def compare_with_simulation(
         from vtlib.dynamics import simulate
     average = cycle_average(measurement, n_points=n_points)
     filtered = lowpass(average.mean, cutoff_order)
-    run = simulate(case, cam_speed_rpm=speed, cam_step_deg=cam_step_deg)
+    run = simulate(case, cam_speed_rpm=speed, cam_step_deg=cam_step_deg, step_warning=step_warning)
     simulated = lowpass(simulated_stress(run.frame, average.cam_angle), cutoff_order)
     lag = align_phase(simulated, filtered)
     aligned = shift_periodic(simulated, lag)
@@ -1098,6 +1104,7 @@ def compare_with_simulation(
         comparison=compare(filtered, aligned, lag=lag),
         cam_speed_rpm=float(speed),
         cutoff_order=float(cutoff_order),
+        simulation=run,
     )
 
 
@@ -1148,6 +1155,7 @@ def synthetic_record(
     noise_fraction=0.03,
     seed=2018,
     truth=SYNTHETIC_TRUTH,
+    step_warning=True,
 ):
     """Write the SYNTHETIC example record: the model at ``truth`` plus a lag and noise.
 
@@ -1168,6 +1176,7 @@ def synthetic_record(
     noise_fraction : float  [-]  noise standard deviation over the peak stress
     seed : int
     truth : mapping  ``damping_ratio``, ``pivot stiffness scale``
+    step_warning : bool  passed to the simulation (False: its step check is not warned of)
 
     Returns
     -------
@@ -1180,7 +1189,10 @@ def synthetic_record(
             raise ValueError(f"{name} must be a whole number >= {least} [-], got {value!r}")
     grid = np.arange(n_points) * (2 * math.pi / n_points)
     run = simulate(
-        with_damping_and_pivot(case, truth), cam_speed_rpm=cam_speed_rpm, cam_step_deg=cam_step_deg
+        with_damping_and_pivot(case, truth),
+        cam_speed_rpm=cam_speed_rpm,
+        cam_step_deg=cam_step_deg,
+        step_warning=step_warning,
     )
     clean = shift_periodic(simulated_stress(run.frame, grid), math.radians(lag_deg))
     rng = np.random.default_rng(seed)

@@ -794,8 +794,8 @@ def cycle_change(dynamics, lift, record, previous):
     force over the valve event (kinematic valve lift > 0), relative to its largest
     magnitude there (at least a thousandth of the largest contact force: a force that small
     is not weighed on its own scale). On the base circle the cam-side parts float on their
-    contacts under their own weight; where they bounce after the closing (a dry contact's
-    restitution is near 1, and a bouncing ball is chaotic) they need not repeat, and what
+    contacts under their own weight; where they bounce after the closing (the pushrod on
+    the tappet, the tappet on the cam) they need not repeat, and what
     they do there reaches the valve only as microns of rattle on its seat; the valve's own
     motion is in the lift (docs/model.md section 6).
 
@@ -841,11 +841,16 @@ def step_note(results) -> str | None:
     warned = [e for e in entries if e is not None]
     if not warned:
         return None
-    resolved = [e[0] for e in warned]
+    lo, hi = (f"{f(e[0] for e in warned):.0f}" for f in (min, max))
     steps = sorted({round(e[2], 6) for e in warned})
+    runs, verb = (
+        ("The run", "resolves")
+        if len(entries) == 1
+        else (f"{len(warned)} of {len(entries)} runs", "resolve")
+    )
     return (
-        f"{len(warned)} of {len(entries)} runs (cam step {', '.join(f'{x:g}' for x in steps)} "
-        f"deg) resolve the train's modes only up to {min(resolved):.0f}-{max(resolved):.0f} Hz "
+        f"{runs} (cam step {', '.join(f'{x:g}' for x in steps)} deg) {verb} the train's modes "
+        f"only up to {lo if lo == hi else f'{lo}-{hi}'} Hz "
         f"({warned[0][4]:g} steps per period), below its modes up to "
         f"{max(e[1] for e in warned):.0f} Hz (the cut-off {warned[0][3]:.0f} Hz). What "
         "follows the cam's motion (the spring and inertia force over the event, the valve "
@@ -1082,6 +1087,7 @@ def simulate(
     dry_table=None,
     law=None,
     warn=True,
+    step_warning=True,
     squeeze_film=True,
     film_definition="separation",
     mixed_lubrication=None,
@@ -1127,7 +1133,11 @@ def simulate(
     film_evaluator, dry_table : optional prebuilt EHL evaluator and dry contact table.
     law : optional cam-tappet law object (overrides ``oil_film``/``film``; for tests).
     warn : bool
-        Issue the step warning as a ``UserWarning`` (it is also in the result).
+        Issue the step check and the buckling check as a ``UserWarning`` each (both are also
+        in the result); False: neither.
+    step_warning : bool
+        False leaves the step check to the result's ``step_warning`` alone (a notebook gives
+        it once for its runs, :func:`step_note`) and still warns of the buckling margin.
     squeeze_film : bool
         With the oil film: the squeeze-film dashpot of a rigid cylinder approaching a plane
         through an isoviscous film, on the film's share of the approach rate, only while the
@@ -1163,7 +1173,12 @@ def simulate(
     V.positive("separation_fraction", separation_fraction, "")
     V.positive("cutoff_frequency_hz", cutoff_frequency_hz, "Hz")
     V.positive("steps_per_period", steps_per_period, "")
-    for name, flag in (("oil_film", oil_film), ("warn", warn), ("squeeze_film", squeeze_film)):
+    for name, flag in (
+        ("oil_film", oil_film),
+        ("warn", warn),
+        ("step_warning", step_warning),
+        ("squeeze_film", squeeze_film),
+    ):
         V.boolean(name, flag)
     max_cycles = V.integer("max_cycles", max_cycles, 1)
     min_cycles = V.integer("min_cycles", min_cycles, 1)
@@ -1194,7 +1209,7 @@ def simulate(
     dtheta = TWO_PI / n_steps
     omega = speed * TWO_PI / 60.0
     dt = dtheta / omega
-    step_warning, step_needed = _check_step(
+    step_message, step_needed = _check_step(
         dynamics.natural_frequencies_hz,
         dt,
         omega,
@@ -1203,8 +1218,8 @@ def simulate(
         dynamics.alpha,
         dynamics.beta,
     )
-    if step_warning and warn:
-        warnings.warn(step_warning, UserWarning, stacklevel=2)
+    if step_message and warn and step_warning:
+        warnings.warn(step_message, UserWarning, stacklevel=2)
     settings = SimulationSettings(
         cam_speed_rpm=speed,
         cam_step_deg=360.0 / n_steps,
@@ -1289,7 +1304,7 @@ def simulate(
         natural_frequencies_hz=dynamics.natural_frequencies_hz,
         buckling_margin=summary["buckling_margin"],
         buckling_warning=buckling_warning,
-        step_warning=step_warning,
+        step_warning=step_message,
         resolved_step_deg=step_needed,
         events=ev,
         seating_velocity=summary["seating"],

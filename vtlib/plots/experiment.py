@@ -177,6 +177,19 @@ def pushrod_stress_figure(
         n_points=n_points,
         cutoff_order=cutoff_order,
     )
+    return match_figure(match)
+
+
+def match_figure(match):
+    """A record against the simulation as ``vtlib.experiment.compare_with_simulation``
+    matched them: the record's cycles, mean and spread, and the simulated stress filtered
+    alike and aligned, the comparison's metrics in the title.
+
+    Returns
+    -------
+    (Figure, DataFrame indexed by ``cam_angle [deg]``: the record's mean and std, its filtered
+    mean and the aligned simulation [MPa])
+    """
     label = f"simulated, {match.cam_speed_rpm:.0f} r/min, data-file parameters (aligned)"
     fig, data = measurement_figure(
         match.average, match.simulated, comparison=match.comparison, simulated_label=label
