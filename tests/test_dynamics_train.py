@@ -180,6 +180,38 @@ def test_parts_tossed_off_the_cam_fly_a_free_parabola(case, dyn):
     assert err < 1e-9, f"free flight departs from the parabola by {err:.2e} of its rise (1e-9)"
 
 
+def test_the_tappets_bounces_on_the_base_circle_are_resolved(case, dyn):
+    """Why a dry run below the jump speed need not repeat (docs/model.md section 6): not an
+    unresolved impact. After the closing the tappet bounces on the dry base circle, and the
+    intervals between its bounces shrink by the restitution e of the contact's dashpot: at
+    0.1 and 0.025 deg alike, and a little above the linear oscillator's exp(-pi zeta /
+    sqrt(1 - zeta^2)) for the tappet's mass on K_d with zeta = beta omega / 2 (0.70: a contact
+    that cannot pull lets go earlier). What keeps tossing it is the pushrod bouncing in its
+    seat on the tappet."""
+    tappet = case.train.element("I")
+    mass = tappet.material.rho * tappet.section.A * tappet.length
+    law = dynamics.cam_law(case, oil_film=False)
+    _, k_d = law.approach(20.0, case.train.cam_tappet.base_radius, law.width)
+    zeta = 0.5 * dyn.beta * math.sqrt(k_d / mass)
+    linear = math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta**2))
+    ratios = []
+    for step in (0.1, 0.025):
+        r = dynamics.simulate(
+            dynamics=dyn, cam_speed_rpm=1500.0, cam_step_deg=step, oil_film=False,
+            max_cycles=2, min_cycles=2, warn=False,
+        )  # fmt: skip
+        f = r.frame
+        late = f.loc[f.index > 300.0, "contact force [N]"].to_numpy()
+        closed = late > 1.5  # above the parts' 0.98 N weight on the cam
+        starts = f.index[f.index > 300.0][1:][closed[1:] & ~closed[:-1]].to_numpy()
+        q = np.diff(starts)[1:] / np.diff(starts)[:-1]
+        q = q[(q > 0.5) & (q < 1.0)]  # successive bounces, not a new toss
+        assert q.size >= 4, f"{step} deg: bounces at {starts}"
+        ratios.append(float(np.median(q)))
+    assert linear < ratios[0] < linear + 0.1, (ratios, linear)
+    assert ratios[1] == pytest.approx(ratios[0], abs=0.03), "the same restitution at 1/4 step"
+
+
 def test_undamped_free_vibration_of_the_train_conserves_energy(dyn):
     """The train in full contact (linearised) without damping, cam at rest, released from a
     mix of its first modes: the Newmark energy stays constant."""
