@@ -440,7 +440,7 @@ def test_dry_run_has_no_film(dyn, case):
     ],
 )
 def test_halving_the_step_changes_the_peak_force_little(dyn, law, rpm, oil_film):
-    """Below the jump speed (1922 r/min with the film) the main event's peak contact force
+    """Below the jump speed (2190 r/min with the film) the main event's peak contact force
     (the flank, kinematic lift above 10 %) changes by less than 0.5 % on halving the step,
     beyond its cycle-to-cycle spread where a run does not repeat (the tossed tappet and
     pushrod still bouncing when the next opening ramp takes them up)."""

@@ -122,3 +122,41 @@ def test_the_shaded_regimes_have_a_key_and_a_dry_film_panel_says_why(case):
     fig, _ = plots.dynamics.response_summary_figure(case, 2000.0, oil_film=False, cam_step_deg=0.5)
     film_panel = fig.axes[3]
     assert any("no oil film" in t.get_text() for t in film_panel.texts), "the dry film panel"
+
+
+def test_a_film_quantity_of_the_dry_run_is_said_in_its_panel_not_keyed(case):
+    """Notebook 07's cycle figures: the dry run has no K_oil; its panel says so, and the key
+    names only what is drawn (an entry for an empty line reads as a missing curve) and all of
+    it."""
+    from vtlib import studies
+
+    sweep = studies.speed_sweep(
+        case, [2000.0], max_workers=1, progress=False, step_warning=False, cam_step_deg=1.0,
+        max_cycles=2,
+    )  # fmt: skip
+    for quantity, dry_keyed in (("K_oil", False), ("contact_force", True)):
+        fig, _ = plots.studies.cycle_figure(sweep, 2000.0, quantities=(quantity,))
+        ax = fig.axes[0]
+        keyed = {t.get_text() for t in ax.get_legend().get_texts()}
+        assert "with oil film" in keyed and ("dry contact only" in keyed) == dry_keyed, keyed
+        said = any("no oil film" in t.get_text() for t in ax.texts)
+        assert said != dry_keyed, f"{quantity}: the panel says the dry run has no film"
+        lines = [ln for ln in ax.get_lines() if np.isfinite(ln.get_ydata()).any()]
+        assert len(lines) >= 1 + dry_keyed
+    # the four panels share one key: every panel's entries, the stiffness panel's ticks too
+    fig, _ = plots.studies.cycle_figure(sweep, 2000.0)
+    keyed = {t.get_text() for t in fig.axes[0].get_legend().get_texts()}
+    assert {"with oil film", "dry contact only"} <= keyed
+    assert any(k.startswith("ticks: K < 0") for k in keyed), keyed
+
+
+def test_plain_warnings_give_one_line_without_the_source():
+    import warnings
+
+    saved = warnings.formatwarning
+    try:
+        readable.plain_warnings()
+        text = warnings.formatwarning("the step check", UserWarning, "/tmp/ipykernel_1/2.py", 6)
+    finally:
+        warnings.formatwarning = saved
+    assert text == "UserWarning: the step check\n"

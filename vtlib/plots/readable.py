@@ -2,12 +2,14 @@
 
 vtlib computes in SI and names its columns with their units (``K_d [N/m]``); these helpers
 turn such a column or a table of named quantities into MN/m, MPa or GPa, mm, µm or nm, ms and
-r/min, rounded to a stated number of significant digits, for printing and display only.
+r/min, rounded to a stated number of significant digits, for printing and display only;
+and warnings shown as one plain line each (:func:`plain_warnings`).
 """
 
 from __future__ import annotations
 
 import re
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -131,3 +133,14 @@ def styled(frame, digits=3, caption=None):
     return styler.set_table_styles(
         [{"selector": "th, td", "props": [("padding", "2px 8px"), ("text-align", "right")]}]
     )
+
+
+def _one_line(message, category, *args, **kwargs):
+    return f"{category.__name__}: {message}\n"
+
+
+def plain_warnings():
+    """Show every warning as one line, ``Category: message``, without the file path and
+    source line Python adds (which in a notebook name a temporary kernel file): the notebooks'
+    setting. Sets ``warnings.formatwarning`` for the session."""
+    warnings.formatwarning = _one_line

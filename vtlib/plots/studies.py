@@ -230,7 +230,7 @@ def draw_stiffness_curves(ax, curves, cut_percentile=90.0):
     ax.yaxis.set_major_formatter(
         matplotlib.ticker.FuncFormatter(lambda value, _: f"{value:,.0f}".replace(",", " "))
     )
-    ax.plot([], [], "|", color="0.3", ms=7, label="ticks: K < 0 (bottom), beyond the axis (top)")
+    ax.plot([], [], "|", color="0.3", ms=7, label="ticks: K < 0 (bottom),\nbeyond the axis (top)")
     return ax
 
 
@@ -269,12 +269,17 @@ def cycle_figure(
         frame = sweep.cycle(cam_speed_rpm, film)
         theta = frame.index.to_numpy(dtype=float)
         for ax, q in zip(axes[:, 0], quantities, strict=True):
-            y = studies.column_si(frame, q, required=False)
-            if y is None:
-                continue
             label, factor = _CYCLE_QUANTITIES[q]
-            y = np.asarray(y, dtype=float) * factor
             ax.set_ylabel(label)
+            y = studies.column_si(frame, q, required=False)
+            if y is None or not np.isfinite(np.asarray(y, dtype=float)).any():
+                # a film quantity of the dry run: said in the panel, not an empty key entry
+                if not film:
+                    ax.text(0.99, 0.95, "dry contact: no oil film", ha="right", va="top",
+                            fontsize="small", color=_FILM_STYLE[film]["color"],
+                            transform=ax.transAxes)  # fmt: skip
+                continue
+            y = np.asarray(y, dtype=float) * factor
             if q in ("K_oil", "K_c"):
                 stiffness[q].append((theta, y, {"lw": 1.2, **_FILM_STYLE[film]}))
             else:
@@ -287,7 +292,12 @@ def cycle_figure(
         ax.grid(True, alpha=0.3)
         ax.set_xlim(*window_deg)
     # beside the panels, not over the curves; the key to the shading below the lines' entries
-    handles, _ = axes[0, 0].get_legend_handles_labels()
+    # every panel's entries once (the lines, the stiffness panels' ticks), then the shading
+    keyed = {}
+    for ax in axes[:, 0]:
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            keyed.setdefault(label, handle)
+    handles = list(keyed.values())
     axes[0, 0].legend(
         handles=handles + regime_handles(shaded, prefix="shaded: "),
         fontsize="small",
