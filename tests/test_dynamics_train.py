@@ -555,8 +555,16 @@ def test_a_slender_pushrod_gets_a_buckling_warning(case, dyn, law):
         case,
         train=case.train.with_changes(pushrod_outer_diameter=0.005, pushrod_wall_thickness=8e-4),
     )
-    with pytest.warns(UserWarning, match="critical load"):
-        thin = dynamics.simulate(slim, cam_speed_rpm=1000.0, cam_step_deg=0.2, max_cycles=2)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        # the step check left to the result: the buckling warning is the one given
+        thin = dynamics.simulate(
+            slim, cam_speed_rpm=1000.0, cam_step_deg=0.2, max_cycles=2, step_warning=False
+        )
+    assert [str(w.message).split(" (")[0] for w in caught] == [
+        thin.buckling_warning.split(" (")[0]
+    ], "one warning, the buckling margin's"
+    assert thin.step_warning, "the step check is in the result"
     assert thin.buckling_margin < modal.BUCKLING_MARGIN and "Euler" in thin.buckling_warning
     # the lateral mode under the compression, f sqrt(1 - P/P_E), beside the train
     f = r.frame["pushrod lateral mode [Hz]"]
