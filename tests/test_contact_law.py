@@ -165,14 +165,23 @@ def _load(d):
     return train_from_dict(d, origin="case.json")
 
 
-def test_a_case_without_asperity_data_warns_and_runs_the_smooth_film_law(dyn):
+@pytest.mark.parametrize("without", ["asperity data", "surfaces"])
+def test_a_case_without_asperity_data_warns_and_runs_the_smooth_film_law(dyn, without):
+    """No asperity data, or no surfaces block at all (then no composite roughness either, and
+    lambda is not computed): the case loads, warns, and the frame says so."""
     d = _raw()
     surf = d["cam tappet"]["surfaces"]
-    for key in ("asperity density [1/m^2]", "asperity tip radius [m]"):
-        del surf[key]
-    with pytest.warns(UserWarning, match="smooth-film law"):
+    if without == "surfaces":
+        del d["cam tappet"]["surfaces"]
+    else:
+        for key in ("asperity density [1/m^2]", "asperity tip radius [m]"):
+            del surf[key]
+    with pytest.warns(UserWarning, match="smooth-film law") as caught:
         train = _load(d)
     assert train.cam_tappet.roughness is None
+    if without == "surfaces":
+        assert train.cam_tappet.composite_roughness is None
+        assert "lambda is not computed" in str(caught[0].message)
     smooth = vtlib.case.Case(train, dyn.case.cam, dyn.case.lubricant, dyn.case.path)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -181,7 +190,10 @@ def test_a_case_without_asperity_data_warns_and_runs_the_smooth_film_law(dyn):
     loaded = ~f["unloaded"]
     assert not r.settings.mixed_lubrication
     assert f.loc[loaded, "film flag"].str.contains("smooth-film law").all(), "the frame says so"
+    assert not f["film flag"].str.contains(r"^; |; ;|; $").any(), "no empty parts in a flag"
     assert f["asperity load share [-]"].isna().all()
+    if without == "surfaces":
+        assert f["lambda [-]"].isna().all()
     with pytest.raises(ValueError, match="asperity data"):
         dynamics.cam_law(smooth, mixed_lubrication=True)
 

@@ -780,7 +780,10 @@ def _cam_tappet(raw, materials, origin):
         return materials[name]
 
     geo = _child(raw, "geometry", where, "cam tappet geometry")
-    surf = _child(raw, "surfaces", where, "cam tappet surfaces")
+    # the surfaces are optional: without roughness data the smooth-film law is used (warned)
+    surf = _child(raw, "surfaces", where, "cam tappet surfaces") if "surfaces" in raw else {}
+    sw = f"{where} surfaces"
+    sigma_key = "composite roughness [m]"
     bore = _tappet_bore(raw, where)
     dry = _child(raw, "reference dry contact stiffness", where, "reference stiffness")
     oil = _child(raw, "reference oil film stiffness", where, "reference stiffness")
@@ -792,8 +795,8 @@ def _cam_tappet(raw, materials, origin):
         tappet_thickness=_positive_entry(geo, "tappet thickness [m]", gw),
         cam_material=mat("cam material"),
         tappet_material=mat("tappet material"),
-        composite_roughness=_positive_entry(surf, "composite roughness [m]", f"{where} surfaces"),
-        roughness=_roughness(surf, f"{where} surfaces"),
+        roughness=_roughness(surf, sw),
+        composite_roughness=_positive_entry(surf, sigma_key, sw) if sigma_key in surf else None,
         tappet_bore=bore,
         reference_dry_stiffness=_positive_entry(
             dry, "stiffness [N/m]", f"{where} reference dry contact stiffness"
@@ -827,10 +830,15 @@ def _roughness(surf, where):
     group_key = "Greenwood-Tripp group [-]"
     given = [k for k in (*asperity_keys, group_key) if k in surf]
     if not given:
+        no_sigma = (
+            ""
+            if "composite roughness [m]" in surf
+            else "; without 'composite roughness [m]' the film parameter lambda is not computed"
+        )
         warnings.warn(
             f"{where}: no asperity data ({' and '.join(asperity_keys)}, or {group_key!r}): "
             "the smooth-film law is used (no load sharing with the asperities, no boundary "
-            "friction); the simulation's frame says so in its film flag",
+            f"friction){no_sigma}; the simulation's frame says so in its film flag",
             UserWarning,
             stacklevel=4,
         )

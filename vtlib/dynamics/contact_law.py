@@ -392,7 +392,9 @@ class FilmLaw:
         wedge = self._quasi_steady_part(F, kin)
         if "entrainment floor" in wedge.info.flag or wedge.h < squeezed.h:
             return squeezed
-        flag = f"reversal: the wedge's film, above the squeeze film; {wedge.info.flag}"
+        flag = "; ".join(
+            f for f in ("reversal: the wedge's film, above the squeeze film", wedge.info.flag) if f
+        )
         return wedge._replace(info=wedge.info._replace(reversal=True, flag=flag))
 
     def _quasi_steady_part(self, F, kin):
@@ -804,7 +806,7 @@ def frame_columns(law, infos, tappet_force, threshold, lift, base_radius, omega,
         "tr_a", "bore", "reaction")}  # fmt: skip
     flags = np.empty(n, dtype=object)
     regimes = np.empty(n, dtype=object)
-    note = "; smooth-film law (no roughness data)" if smooth and oil else ""
+    note = "smooth-film law (no roughness data)" if smooth and oil else ""
     for k, info in enumerate(infos):
         regimes[k] = regime(info if isinstance(info, FilmInfo) else None, unloaded[k], oil,
                             smooth, sigma)  # fmt: skip
@@ -830,7 +832,7 @@ def frame_columns(law, infos, tappet_force, threshold, lift, base_radius, omega,
         cols["h_min"][k] = info.h_min
         cols["share"][k] = nan if smooth else info.asperity_share
         cols["p_max"][k] = info.p_max
-        flags[k] = str(info.flag) + note
+        flags[k] = "; ".join(f for f in (str(info.flag), note) if f)
     lam = cols["h_min"] / sigma if sigma else np.full(n, nan)
     stiff = np.nan_to_num(cols["K_fa"], nan=0.0) > STIFF_FILM_RATIO * np.nan_to_num(cols["K_d"])
     tr_f = np.abs(cols["tr_f"]) * width
