@@ -607,6 +607,21 @@ def test_squeeze_film_carries_load_without_entrainment():
     assert r2.h_c > r.h_c, "a faster approach, a thicker film at the same load"
 
 
+def test_a_steady_film_at_a_vanishing_entrainment_speed_is_flagged():
+    """Never a film from a vanishing u_e without a flag: a steady solve (no squeeze term)
+    below solver.REVERSAL_SPEED says the quasi-steady film is invalid there; with the
+    approach velocity's squeeze term it is the squeeze film, and above it nothing."""
+    from vtlib.ehl.solver import REVERSAL_SPEED
+
+    lub = ehl.load_lubricant()
+    slow = ehl.solve_line_contact(2e4, 0.02, E_PRIME, 2e-3, 0.0, lub)
+    assert slow.flag.startswith("reversal: quasi-steady invalid") and "0.002 m/s" in slow.flag
+    squeezed = ehl.solve_line_contact(2e4, 0.02, E_PRIME, 2e-3, 0.0, lub, squeeze=-5e-5)
+    assert squeezed.flag == "squeeze" and squeezed.h_c > 10 * slow.h_c
+    fast = ehl.solve_line_contact(2e4, 0.02, E_PRIME, 1.01 * REVERSAL_SPEED, 0.0, lub)
+    assert "reversal" not in fast.flag
+
+
 def test_squeeze_film_without_entrainment_is_the_rigid_closed_form():
     # u_e = 0 with a known approach velocity V: where the film is rigid and isoviscous
     # (Hertzian film H = h R/b^2 of 380-3900, the rigid oil) the solver's central film is

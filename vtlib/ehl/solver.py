@@ -97,6 +97,10 @@ MAX_NODES = 4097
 # below sqrt(h/(2 R)), 0.022 at the bound) and an engine's entrainment speeds
 VALID_FILM_RATIO = 1e-3
 VALID_SPEED = 100.0
+# |u_e| [m/s] below which a steady film (no squeeze term) is flagged "reversal: quasi-steady
+# invalid" (docs/model.md section 5.3): there the approach velocity of a cam contact is not
+# small against the wedge term u_e h/b, and the film must come from squeeze
+REVERSAL_SPEED = 0.1
 # Moes's Hertzian films below which h_c's load exponent comes from the Richardson pair's
 # secants (blended up to the second): there the pair's Newton derivatives oscillate with load
 PAIR_SECANT_H = (0.05, 0.1)
@@ -807,11 +811,18 @@ def _check_node_cap(n, w, R, ep, what):
     )
 
 
-def _validity_flag(res):
+def _validity_flag(res, squeeze=None):
     """``res`` with "outside validity: ..." added to its flag where the film is not thin
     against the radius or the entrainment speed exceeds an engine's (``VALID_FILM_RATIO``,
-    ``VALID_SPEED``)."""
+    ``VALID_SPEED``), and "reversal: quasi-steady invalid" where a steady film (no
+    ``squeeze``) was solved at an entrainment speed below ``REVERSAL_SPEED``."""
     notes = []
+    if not squeeze and abs(res.entrainment_velocity) < REVERSAL_SPEED:
+        notes.append(
+            f"reversal: quasi-steady invalid (|u_e| {abs(res.entrainment_velocity):.3g} m/s "
+            f"below {REVERSAL_SPEED:g} m/s without a squeeze term: a transient contact's film "
+            "there comes from squeeze)"
+        )
     h = max(res.h_c, res.h_s, res.h_min)
     if h > VALID_FILM_RATIO * res.radius:
         notes.append(
@@ -1530,7 +1541,7 @@ def solve_line_contact(
                 "would resolve it"
             )
             res = replace(res, flag=f"{res.flag}; {note}" if res.flag else note)
-        return _validity_flag(res)
+        return _validity_flag(res, squeeze)
     # "auto": the grid of the a-priori rule (Moes's film), refined while the solved film is
     # thinner than that estimate allows (shear thinning at high slide-to-roll ratio can make
     # h_c twenty times thinner than the Newtonian estimate)
@@ -1561,7 +1572,7 @@ def solve_line_contact(
         n = min(2 * n - 1, MAX_AUTO_NODES)
         warm = res
     res._state["refined"] = n > n0
-    return _validity_flag(_pair_secant_exponent(res))
+    return _validity_flag(_pair_secant_exponent(res), squeeze)
 
 
 def _default_lubricant(lubricant):

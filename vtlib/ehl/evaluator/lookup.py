@@ -25,6 +25,7 @@ from vtlib.ehl.reference import (
     moes_dimensionless_film,
     moes_dimensionless_film_slope,
 )
+from vtlib.ehl.solver import REVERSAL_SPEED as _SOLVER_REVERSAL_SPEED
 from vtlib.ehl.solver import VALID_FILM_RATIO, VALID_SPEED
 
 TABLE_FILE = "ehl_film_table.npz"
@@ -73,7 +74,7 @@ FIELD_MEANINGS = {
 HERMITE_FIELDS = ((0, 1), (5, 6))
 # the fields interpolated trilinearly: h_min, p_max, traction, n_min
 TRILINEAR_FIELDS = (2, 3, 4, 7)
-REVERSAL_SPEED = 0.1
+REVERSAL_SPEED = _SOLVER_REVERSAL_SPEED
 """|u_e| [m/s] below which the quasi-steady film is flagged "reversal: quasi-steady invalid"
 (docs/model.md section 5.3): the film's approach velocity near the default cam's nose,
 1e-5 to 1e-4 m/s, matches the wedge term u_e h/b (b about 0.2 mm, h about 0.1 um) at u_e of
