@@ -566,7 +566,7 @@ def test_a_slender_pushrod_gets_a_buckling_warning(case, dyn, law):
     ], "one warning, the buckling margin's"
     assert thin.step_warning, "the step check is in the result"
     assert thin.buckling_margin < modal.BUCKLING_MARGIN and "Euler" in thin.buckling_warning
-    # the lateral mode under the compression, f sqrt(1 - P/P_E), beside the train
+    # the lateral mode under the compression, f sqrt(1 - P/P_cr), beside the train
     f = r.frame["pushrod lateral mode [Hz]"]
     assert f.min() < dyn.pushrod_column.lateral_frequency_hz < f.max() + 1e-9
 

@@ -295,8 +295,8 @@ def test_pushrod_column_euler_johnson_and_its_lateral_mode():
     """The pushrod as a pinned-pinned column (ball ends in cups): Euler's load
     pi^2 E I / L^2 above the transition slenderness pi sqrt(2 E / sigma_y), Johnson's
     parabola A (sigma_y - (sigma_y lambda / 2 pi)^2 / E) below it (the two meet there); the
-    first lateral mode (pi / 2 L^2) sqrt(E I / rho A) falls as sqrt(1 - P / P_E) under
-    compression (docs/validation.md)."""
+    first lateral mode (pi / 2 L^2) sqrt(E I / rho A) falls as sqrt(1 - P / P_cr) under
+    compression, to 0 at the critical load, Johnson's where it governs (docs/validation.md)."""
     train = load_valvetrain()
     col = modal.pushrod_column(train)
     D, t, L = 0.008, 0.0012, 0.250
@@ -328,4 +328,11 @@ def test_pushrod_column_euler_johnson_and_its_lateral_mode():
         err_msg="f sqrt(1 - P/P_E): tension stiffens, Euler's load takes it to 0",
     )
     np.testing.assert_allclose(col.margin(P[2:]), [2.0, 1.0, 0.5], rtol=1e-12)
+    # where Johnson governs, the mode goes to zero at its (lower) critical load
+    P_J = weak.critical_load
+    np.testing.assert_allclose(
+        weak.loaded_lateral_frequency_hz(np.array([0.5 * P_J, P_J, 0.5 * (P_J + weak.euler_load)])),
+        [f0 * math.sqrt(0.5), 0.0, 0.0], rtol=1e-12, atol=1e-12,
+        err_msg="f sqrt(1 - P/P_cr) with Johnson's load",
+    )  # fmt: skip
     assert col.margin(-1.0) == math.inf and col.margin(0.0) == math.inf, "not compressed"

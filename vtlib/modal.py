@@ -405,10 +405,11 @@ class PushrodColumn:
         return float(out) if out.ndim == 0 else out
 
     def loaded_lateral_frequency_hz(self, axial_force):
-        """First lateral mode under an axial compression P [Hz]: f sqrt(1 - P / P_E), the
-        pinned-pinned beam-column (tension raises it; 0 at and beyond Euler's load)."""
+        """First lateral mode under an axial compression P [Hz]: f sqrt(1 - P / P_cr), the
+        pinned-pinned beam-column (tension raises it; 0 at and beyond the critical load:
+        Euler's, or Johnson's for a short column, where the column buckles inelastically)."""
         P = np.asarray(axial_force, dtype=float)
-        out = self.lateral_frequency_hz * np.sqrt(np.maximum(1.0 - P / self.euler_load, 0.0))
+        out = self.lateral_frequency_hz * np.sqrt(np.maximum(1.0 - P / self.critical_load, 0.0))
         return float(out) if out.ndim == 0 else out
 
 

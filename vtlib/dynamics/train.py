@@ -241,7 +241,7 @@ COLUMNS = {
     "pushrod buckling margin [-]": "the pushrod's critical load (Euler or Johnson, pinned ends: "
     "vtlib.modal.pushrod_column) over its compression (inf where it is not compressed)",
     "pushrod lateral mode [Hz]": "first lateral (bending) mode of the pushrod as a pinned-pinned "
-    "beam under its axial force, f sqrt(1 - P/P_E): computed beside the train, whose pushrod "
+    "beam under its axial force, f sqrt(1 - P/P_cr): computed beside the train, whose pushrod "
     "element is a bar",
     "tappet-pushrod force [N]": "tappet - pushrod joint force (a joint only pushes: one column "
     "per joint, named by its connection id)",
