@@ -571,6 +571,27 @@ def test_a_slender_pushrod_gets_a_buckling_warning(case, dyn, law):
     assert f.min() < dyn.pushrod_column.lateral_frequency_hz < f.max() + 1e-9
 
 
+def test_the_coil_force_at_retainer_and_seat_is_the_spring_law_at_low_speed(case):
+    """The coil's internal force (notebook 05): at 100 r/min, quasi-static, the retainer-end
+    element's force follows F_closed + k z_valve within 0.3 % of its peak (the valve stem's
+    compliance and the parts' inertia); with the valve closed the seat-end element's force
+    exceeds it by the weight of the coil between their midpoints, m g (N - 1)/N."""
+    train = case.train
+    r = dynamics.simulate(case, cam_speed_rpm=100.0, cam_step_deg=0.5, warn=False)
+    f = r.frame
+    retainer = f["valve spring force, retainer (compression +) [N]"].to_numpy()
+    seat = f["valve spring force, seat (compression +) [N]"].to_numpy()
+    lift = f["valve lift [m]"].to_numpy()
+    closed = lift <= 0.0
+    at_rest = float(np.median(retainer[closed]))
+    law = at_rest + train.spring_rate * lift
+    assert np.max(np.abs(retainer - law)) < 3e-3 * retainer.max()
+    n = len(train.spring.elements)
+    weight = train.spring_mass * train.gravity * (n - 1) / n
+    # (the median over the closed angles: the coil rings by a milli-newton after the closing)
+    assert float(np.median((seat - retainer)[closed])) == pytest.approx(weight, rel=1e-3)
+
+
 def test_a_spring_that_closes_beyond_its_solid_length_is_refused(case):
     """Coil bind: the installed 40 mm less the largest valve lift (8.75 mm) must stay above
     the solid length; 35 mm would close the coils."""
