@@ -78,14 +78,22 @@ def _map_exponents(M, L, **kw):
 def test_separation_is_martins_rigid_film_in_the_rigid_isoviscous_limit():
     # h_s = h_c + the centre deflection of the dry Hertz contact less that of the film's
     # pressure, spread over sqrt(2 R h): a relative excess of order ln(H)/H (H = h R/b^2),
-    # which vanishes as M -> 0 (measured +0.04 % at M 0.014, +0.68 % at M 0.054; against
-    # Martin both films are also about 0.3 % thin from the truncated inlet)
+    # which vanishes as M -> 0 (measured +0.04 % at M 0.014, +0.68 % at M 0.054, +1.8 % at
+    # M 0.1, where H is 95: h_s is Martin's film within 1 % up to M of about 0.07 only, while
+    # h_c stays within 0.5 % of it; against Martin both films are also about 0.3 % thin from
+    # the truncated inlet)
     excess = []
-    for w in (100.0, 400.0):  # M 0.014 and 0.054
+    for w in (100.0, 400.0, 740.0):  # M 0.014, 0.054 and 0.1
         r = ehl.solve_line_contact(w, R, E_PRIME, 1.0, 0.0, RIGID_OIL)
         martin = ehl.martin_rigid_film(w, R, 1.0, RIGID_OIL.eta0)
         excess.append(r.h_s / r.h_c - 1.0)
+        H = r.h_c * R / r.hertz_half_width**2
+        assert 0.0 < excess[-1] < math.log(H) / H, f"the excess below ln(H)/H at H {H:.0f}"
+        assert r.h_c == pytest.approx(martin, rel=5e-3), f"h_c: Martin's at M {r.moes_M:.3g}"
         n_s = -r.dh_s_dw * w / r.h_s
+        if r.moes_M > 0.07:
+            assert 0.01 < r.h_s / martin - 1.0 < 0.025, "M 0.1: h_s 1-2.5 % above Martin"
+            continue
         assert r.h_s == pytest.approx(martin, rel=5e-3), (
             f"h_s within 0.5 % of Martin's film at M {r.moes_M:.3g}: {r.h_s / martin - 1:+.2%}"
         )
@@ -95,8 +103,8 @@ def test_separation_is_martins_rigid_film_in_the_rigid_isoviscous_limit():
         assert ehl.oil_film_stiffness(w, R, E_PRIME, 1.0, 0.014, 0.0, RIGID_OIL, result=r) == (
             pytest.approx(w * 0.014 / (n_s * r.h_s), rel=1e-12)
         ), "K_oil = -L dw/dh_s, the default definition"
-    assert 0.0 < excess[0] < excess[1] < 0.01, (
-        f"h_s exceeds h_c by under 1 %, more as M grows (elasticity): {np.round(excess, 5)}"
+    assert 0.0 < excess[0] < excess[1] < excess[2] < 0.025, (
+        f"h_s exceeds h_c by under 2.5 %, more as M grows (elasticity): {np.round(excess, 5)}"
     )
 
 
