@@ -233,6 +233,22 @@ def test_eyring_solver_converges_over_a_coarse_moes_map():
     assert not failed, f"every point of the map converges (Hertz pressures up to 6 GPa): {failed}"
 
 
+def test_the_film_never_stiffens_the_contact_over_the_map():
+    """Issue 24's map M 0.1-1000 x L 0-20 (pure rolling, U 1e-11): h_s falls with load at
+    every point, so K_oil(h_s) > 0 and the series contact 1/K_d + 1/K_oil is never stiffer
+    than the dry contact (M 1000 at L 0 left out: its 2049-node solves take a minute; L 20
+    is in the coarse map above). Measured n_s from 0.04 (M 1.2, L 20) to 0.96 (M 0.1, L 0)."""
+    points = [
+        (M, L)
+        for M in (0.1, 0.3, 1.0, 3.0, 10.0, 100.0, 1000.0)
+        for L in (0.0, 5.0, 10.0, 20.0)
+        if not (M == 1000.0 and L in (0.0, 20.0))
+    ] + [(1.22, 20.0), (1.6, 10.0)]
+    exponents = {p: _map_exponents(*p)[1] for p in points}
+    low = {p: round(n, 4) for p, n in exponents.items() if not n > 0.0}
+    assert not low, f"n_s > 0 (K_oil(h_s) > 0) everywhere on the map: {low}"
+
+
 def test_eyring_shear_stress_cannot_overflow():
     lub = Lubricant(tau0=10e6, viscosity_model="barus")  # ln(eta/eta0) = 1000 at 50 GPa
     p = np.array([0.0, 1e9, 6e9, 5e10])
