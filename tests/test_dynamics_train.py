@@ -8,6 +8,7 @@ import warnings
 import numpy as np
 import pytest
 
+import vtlib
 from vtlib import dynamics
 from vtlib.dynamics.newmark import OPEN, NewmarkContactIntegrator
 
@@ -601,6 +602,39 @@ def test_a_spring_that_closes_beyond_its_solid_length_is_refused(case):
         dynamics.prepare(bound)
     dynamics.prepare(dataclasses.replace(case, train=case.train.with_changes(
         spring_solid_length=0.031)))  # fmt: skip
+
+
+def test_a_case_file_that_binds_the_coils_is_refused_on_loading(tmp_path):
+    """The same check when the case is loaded (vtlib.load_case), not only when simulated."""
+    import json
+    import shutil
+
+    from vtlib._paths import DATA_DIR
+    from vtlib.case import CASE_FILES
+
+    for name in CASE_FILES:
+        shutil.copy(DATA_DIR / name, tmp_path / name)
+    train = json.loads((tmp_path / "valvetrain.json").read_text())
+    train["valve spring"]["solid length [m]"] = 0.035
+    (tmp_path / "valvetrain.json").write_text(json.dumps(train))
+    with pytest.raises(ValueError, match=r"valvetrain.json.*coil bind"):
+        vtlib.load_case(tmp_path)
+
+
+def test_a_valve_tossed_beyond_the_coil_bind_lift_is_warned_of(case):
+    """Above the jump speed the tossed valve can rise beyond the kinematic lift: where it
+    closes the spring to its solid length (here 31.2 mm, 8.8 mm of lift against the cam's
+    8.75) the result warns, as the linear spring does not stop the coils; below the jump it
+    does not."""
+    tight = dataclasses.replace(case, train=case.train.with_changes(spring_solid_length=0.0312))
+    calm = dynamics.simulate(tight, cam_speed_rpm=1500.0, cam_step_deg=0.5, warn=False,
+                             max_cycles=3)  # fmt: skip
+    assert calm.coil_bind_warning is None
+    with pytest.warns(UserWarning, match="coil bind"):
+        tossed = dynamics.simulate(tight, cam_speed_rpm=3000.0, cam_step_deg=0.5,
+                                   step_warning=False, max_cycles=3)  # fmt: skip
+    assert tossed.frame["valve lift [m]"].max() > 0.0088
+    assert "8.80 mm" in tossed.coil_bind_warning
 
 
 def test_step_check_names_the_step_that_resolves(dyn, law):

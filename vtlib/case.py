@@ -63,12 +63,39 @@ def load_case(path=None) -> Case:
         raise ValueError(
             f"case folder {str(folder)!r} must hold {list(CASE_FILES)}; missing {missing}"
         )
-    return Case(
+    case = Case(
         train=load_valvetrain(folder / "valvetrain.json"),
         cam=load_cam_profile(folder / "cam_profile.csv"),
         lubricant=load_lubricant(folder / "lubricant.json"),
         path=folder,
     )
+    check_coil_bind(case)
+    return case
+
+
+def check_coil_bind(case):
+    """The valve spring must not close to its solid length at the case's largest kinematic
+    valve lift (coil bind): a ValueError naming the lengths. Checked on loading a case and
+    again by ``dynamics.prepare`` (a case changed in memory)."""
+    import math
+
+    import numpy as np
+
+    spring = case.train.spring
+    if spring.solid_length is None:
+        return
+    train = case.train
+    s = np.asarray(case.cam.lift(np.linspace(0.0, 2.0 * math.pi, 7201)), float)
+    lift = float(train.rocker_ratio * max(s.max() - train.lash_at_tappet, 0.0))
+    shortest = spring.installed_length - lift
+    if shortest < spring.solid_length:
+        raise ValueError(
+            f"{train.origin}: valve spring 'solid length [m]' {spring.solid_length!r} m: the "
+            f"spring closes beyond it (coil bind): installed length {spring.installed_length:.4g} "
+            f"m (its preload of {train.spring_preload:.4g} N already in it) less the largest "
+            f"valve lift {lift:.4g} m is {shortest:.4g} m; valid: a solid length below "
+            f"{shortest:.4g} m, or less lift"
+        )
 
 
 def as_case(case, name="case") -> Case:

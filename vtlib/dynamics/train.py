@@ -164,6 +164,9 @@ class SimulationResult:
         a periodic run's last two, otherwise the last ``SPREAD_CYCLES`` (a run that does not
         repeat is read with the spread of its figures over them:
         ``vtlib.studies.cycle_spread``)
+    coil_bind_warning : str or None  set when the valve's simulated lift (a tossed valve above
+        the jump speed) closes the spring beyond its solid length, which the model's linear
+        spring does not stop
     """
 
     frame: pd.DataFrame
@@ -187,6 +190,7 @@ class SimulationResult:
     wall_time: float
     periodicity_history: tuple = ()
     cycle_frames: tuple = field(default=(), repr=False)
+    coil_bind_warning: str | None = None
 
 
 COLUMNS = {
@@ -428,26 +432,6 @@ def static_rest(K, f, contacts, cam_dof, cam_position):
     return None if best is None else best[1]
 
 
-def _check_coil_bind(case):
-    """The valve spring must not close to its solid length at the case's largest valve lift
-    (coil bind): a ValueError naming the lengths."""
-    spring = case.train.spring
-    if spring.solid_length is None:
-        return
-    train = case.train
-    s = np.asarray(case.cam.lift(np.linspace(0.0, TWO_PI, 7201)), float)
-    lift = float(train.rocker_ratio * max(s.max() - train.lash_at_tappet, 0.0))
-    shortest = spring.installed_length - lift
-    if shortest < spring.solid_length:
-        raise ValueError(
-            f"{train.origin}: valve spring 'solid length [m]' {spring.solid_length!r} m: the "
-            f"spring closes beyond it (coil bind): installed length {spring.installed_length:.4g} "
-            f"m (its preload of {train.spring_preload:.4g} N already in it) less the largest "
-            f"valve lift {lift:.4g} m is {shortest:.4g} m; valid: a solid length below "
-            f"{shortest:.4g} m, or less lift"
-        )
-
-
 def prepare(case=None, damping_ratio=None):
     """Build the speed-independent parts of the dynamics of ``case`` (default case if None).
 
@@ -461,7 +445,7 @@ def prepare(case=None, damping_ratio=None):
     -------
     TrainDynamics
     """
-    from vtlib.case import as_case
+    from vtlib.case import as_case, check_coil_bind
 
     case = as_case(case)
     train = case.train
@@ -481,7 +465,7 @@ def prepare(case=None, damping_ratio=None):
     modes = tuple(int(m) for m in train.damping_modes)
     alpha, beta, _ = train_damping(train)
     alpha, beta = float(alpha), float(beta)
-    _check_coil_bind(case)
+    check_coil_bind(case)
     C = alpha * M + beta * Ks
 
     lash_id = train.roles["lash connection"]
@@ -858,6 +842,23 @@ def step_note(results) -> str | None:
         "take-up and seating impacts, the bounces) is integrated with a period error of "
         "(omega dt)^2/12 and less damping than the physical: those peaks are read to the cycle "
         "spread and to the step study of notebook 05, not as converged values."
+    )
+
+
+def _coil_bind_warning(spring, frame):
+    """The result's coil-bind warning: the simulated valve lift beyond the lift at which the
+    spring reaches its solid length (installed length less solid length)."""
+    if spring.solid_length is None:
+        return None
+    top = float(np.nanmax(frame["valve lift [m]"].to_numpy(dtype=float)))
+    bind = spring.installed_length - spring.solid_length
+    if not top > bind:
+        return None
+    return (
+        f"the valve's lift reaches {1e3 * top:.2f} mm, beyond the {1e3 * bind:.2f} mm at which "
+        f"the spring closes to its solid length {1e3 * spring.solid_length:.4g} mm (coil bind, "
+        "the valve tossed off the cam): the model's linear spring does not stop the coils "
+        "there, so what follows in that cycle does not hold"
     )
 
 
@@ -1289,6 +1290,9 @@ def simulate(
     buckling_warning = _buckling_warning(dynamics.pushrod_column, summary["buckling_margin"])
     if buckling_warning and warn:
         warnings.warn(buckling_warning, UserWarning, stacklevel=2)
+    coil_bind_warning = _coil_bind_warning(dynamics.case.train.spring, frame)
+    if coil_bind_warning and warn:
+        warnings.warn(coil_bind_warning, UserWarning, stacklevel=2)
     # a periodic run's last two cycles (those its periodicity compares); otherwise the last
     # SPREAD_CYCLES, whose spread says how far its figures can be read
     periodic = periodicity_error <= periodicity_tolerance
@@ -1317,6 +1321,7 @@ def simulate(
         wall_time=time.perf_counter() - t_start,
         periodicity_history=tuple(history),
         cycle_frames=cycle_frames,
+        coil_bind_warning=coil_bind_warning,
     )
 
 
