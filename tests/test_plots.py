@@ -118,7 +118,17 @@ def test_the_shaded_regimes_have_a_key_and_a_dry_film_panel_says_why(case):
         case, 2000.0, 0.5, max_cycles=4, max_bisection=plots.dynamics.SLIDER_BISECTION, warn=False
     ).frame
     shaded = set(frame["regime"]) & set(plots.dynamics.REGIME_SHADES)
+    if frame["stiff film"].any():  # marked by a strip at the panels' top, keyed as well
+        shaded.add(plots.dynamics.STIFF_FILM_LABEL)
     assert shaded and named == shaded, f"the key {named} names the shaded regimes {shaded}"
+    strip = plots.dynamics.STIFF_FILM_STRIP
+    force_panel = fig.axes[0]
+    tops = [
+        p
+        for p in force_panel.patches
+        if p.get_facecolor()[:3] == matplotlib.colors.to_rgb(strip[0])
+    ]
+    assert frame["stiff film"].any() and tops, "the stiff film's angles marked on the panels"
     fig, _ = plots.dynamics.response_summary_figure(case, 2000.0, oil_film=False, cam_step_deg=0.5)
     film_panel = fig.axes[3]
     assert any("no oil film" in t.get_text() for t in film_panel.texts), "the dry film panel"

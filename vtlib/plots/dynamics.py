@@ -47,24 +47,53 @@ REGIME_SHADES = {
 """Colour and opacity of each lubrication regime (the frame's ``regime`` column) shaded on a
 cycle plot; full film and dry are left clear."""
 
+STIFF_FILM_STRIP = ("tab:green", 0.5, 0.05)
+"""Colour, opacity and height (a fraction of the panel, at its top) of the strip that marks the
+frame's ``stiff film`` angles (K_fa above 10 K_d: the film much stiffer than the dry contact,
+its stiffness not informative). A strip, not a shade: the flag holds over most of the loaded
+event and overlaps the regimes."""
+STIFF_FILM_LABEL = "stiff film (top strip)"
 
-def regime_handles(frame, regimes=tuple(REGIME_SHADES), prefix=""):
+
+def regime_handles(frame, regimes=tuple(REGIME_SHADES), prefix="", stiff_film=True):
     """Legend patches of the shaded regimes (``REGIME_SHADES``) that ``frame`` holds, each
-    labelled ``prefix`` + its name."""
+    labelled ``prefix`` + its name, and of the stiff-film strip where it has one."""
     if "regime" not in frame.columns:
         return []
     reg = set(frame["regime"].to_numpy())
-    return [
+    handles = [
         plt.Rectangle(
             (0, 0), 1, 1, color=REGIME_SHADES[n][0], alpha=REGIME_SHADES[n][1], label=prefix + n
         )
         for n in regimes
         if n in reg
     ]
+    if stiff_film and _stiff_film(frame).any():
+        colour, alpha, _ = STIFF_FILM_STRIP
+        handles.append(
+            plt.Rectangle((0, 0), 1, 1, color=colour, alpha=alpha, label=prefix + STIFF_FILM_LABEL)
+        )
+    return handles
 
 
-def draw_regimes(ax, frame, regimes=tuple(REGIME_SHADES), legend=False):
-    """Shade the cam angles of each regime (``REGIME_SHADES``) of a simulation frame.
+def _stiff_film(frame):
+    """The frame's ``stiff film`` flags as a bool array (all False where it has none)."""
+    if "stiff film" not in frame.columns:
+        return np.zeros(len(frame), bool)
+    return frame["stiff film"].fillna(False).to_numpy(dtype=bool)
+
+
+def _spans(x, on):
+    """(start, stop) cam angles of the runs of ``on`` over the grid ``x``, each widened by
+    half a step."""
+    half = 0.5 * (x[1] - x[0]) if x.size > 1 else 0.0
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], on.astype(int), [0]])))
+    return [(x[a] - half, x[b - 1] + half) for a, b in zip(edges[::2], edges[1::2], strict=True)]
+
+
+def draw_regimes(ax, frame, regimes=tuple(REGIME_SHADES), legend=False, stiff_film=True):
+    """Shade the cam angles of each regime (``REGIME_SHADES``) of a simulation frame, and mark
+    its ``stiff film`` angles with a strip at the panel's top (``STIFF_FILM_STRIP``).
 
     Returns the Axes; with ``legend`` a small legend of the shaded regimes present.
     """
@@ -72,14 +101,14 @@ def draw_regimes(ax, frame, regimes=tuple(REGIME_SHADES), legend=False):
         return ax
     x = frame.index.to_numpy(dtype=float)
     reg = frame["regime"].to_numpy()
-    half = 0.5 * (x[1] - x[0]) if x.size > 1 else 0.0
     for name in regimes:
         colour, alpha = REGIME_SHADES[name]
-        on = reg == name
-        edges = np.flatnonzero(np.diff(np.concatenate([[0], on.astype(int), [0]])))
-        for start, stop in zip(edges[::2], edges[1::2], strict=True):
-            ax.axvspan(x[start] - half, x[stop - 1] + half, color=colour, alpha=alpha, lw=0)
-    handles = regime_handles(frame, regimes)
+        for a, b in _spans(x, reg == name):
+            ax.axvspan(a, b, color=colour, alpha=alpha, lw=0)
+    colour, alpha, height = STIFF_FILM_STRIP
+    for a, b in _spans(x, _stiff_film(frame) if stiff_film else np.zeros(x.size, bool)):
+        ax.axvspan(a, b, ymin=1.0 - height, ymax=1.0, color=colour, alpha=alpha, lw=0)
+    handles = regime_handles(frame, regimes, stiff_film=stiff_film)
     if legend and handles:
         ax.legend(handles=handles, fontsize=7, loc="upper left", title="regime",
                   title_fontsize=7)  # fmt: skip
@@ -552,7 +581,7 @@ def reversal_figure(case, cam_speed_rpm=2000.0, cam_step_deg=0.1, half_window_de
             axes[1, j].plot(g.index, g["contact force [N]"], color=f"C{k}", lw=1)
             parts.append(g.assign(crossing=c).set_index("crossing", append=True))
         for a in axes[:, j]:
-            draw_regimes(a, f[window], regimes=("reversal",))
+            draw_regimes(a, f[window], regimes=("reversal",), stiff_film=False)
             a.grid(alpha=0.3)
         axes[0, j].set_title(f"u_e changes sign at {c:.1f} deg", fontsize=9)
         axes[1, j].set_xlabel("cam angle [deg]")
