@@ -70,17 +70,21 @@ def test_roughness_group_and_bad_input():
             Roughness.from_asperities(*args)
 
 
-def test_full_film_where_lambda_is_well_above_3(case, evaluator):
+@pytest.mark.parametrize("definition", ["separation", "central"])
+def test_full_film_where_lambda_is_well_above_3(case, evaluator, definition):
+    """The default film definition (h_s) and the central film alike: no asperity load, the
+    full film's own thickness and load derivative."""
     g = case.train.cam_tappet
-    share = LoadSharing(evaluator.evaluate, g.e_prime, g.roughness, "central")
+    share = LoadSharing(evaluator.evaluate, g.e_prime, g.roughness, definition)
     w, R, u = 1e4, 0.019, 8.0  # a light flank load at speed: lambda 5.6
     st = share.solve(w, R, u, 2 * u)
     fs = evaluator.evaluate(w, R, u, 2 * u)
     assert fs.h_min / g.roughness.sigma > 4.0, "lambda well above 3"
     assert st.asperity_share < 1e-6 and st.gamma == 1.0, "no asperity load: the full film"
-    assert st.h == pytest.approx(fs.h_c, rel=1e-12) and st.dh_dw == pytest.approx(
-        fs.dh_c_dw, rel=1e-12
-    ), "the full film's separation and its load derivative"
+    h, dh = (fs.h_s, fs.dh_s_dw) if definition == "separation" else (fs.h_c, fs.dh_c_dw)
+    assert st.h == pytest.approx(h, rel=1e-12) and st.dh_dw == pytest.approx(dh, rel=1e-12), (
+        "the full film's separation and its load derivative"
+    )
 
 
 def test_load_balance_and_the_derivative_along_the_sharing(case, evaluator):
@@ -176,3 +180,35 @@ def test_default_surfaces_never_reach_the_boundary_limit_while_a_film_exists(cas
         f"the share at zero separation, by quadrature: {st.asperity_share:.4f} vs {cap:.4f}"
     )
     assert cap < 0.1, "the default asperities cannot hold the nose's load above the mean planes"
+
+
+def test_stribeck_curves_against_gelinck_and_schippers_trend(case):
+    """notebook 04's Stribeck figure (docs/model.md section 5.2). At the light load the
+    asperities can hold, the three regimes of Gelinck & Schipper's line contacts: a boundary
+    plateau (asperities carry most of the load, friction near their share of the boundary
+    coefficient), the mixed drop to a minimum between 0.1 and 1 m/s, and the full film's rise
+    with speed. The default contact does not show them, as the docs say: at the nose friction
+    only rises (0.045 to 0.11, the asperities under 8 %), on the base circle it falls mildly."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from vtlib import plots
+
+    fig, curves = plots.contact.stribeck_figure(case)
+    mu_b = case.train.cam_tappet.roughness.boundary_friction
+    named = {name.split(",")[0]: c.droplevel(0) for name, c in curves.groupby(level=0)}
+    light, nose, base = named["light load"], named["nose"], named["base circle"]
+    mu, share = (
+        light[k].to_numpy() for k in ("friction coefficient [-]", "asperity load share [-]")
+    )
+    u = light.index.to_numpy()
+    assert share[0] > 0.5 and 0.5 * mu_b < mu[0] < mu_b, "the boundary plateau"
+    k = int(np.argmin(mu))
+    assert 0.1 < u[k] < 1.0 and mu[k] < 0.15 * mu[0], f"the mixed drop: {mu[k]:.4f} at {u[k]:.2f}"
+    assert mu[-1] > 4.0 * mu[k] and share[-1] < 1e-6, "the full film's rise"
+    assert np.all(np.diff(share) <= 1e-6), "the asperities' share falls with speed"
+    mu_n = nose["friction coefficient [-]"].to_numpy()
+    assert mu_n.min() > 0.99 * mu_n[0] and mu_n[-1] > 2.0 * mu_n[0], "the nose: no drop, a rise"
+    assert nose["asperity load share [-]"].max() < 0.08
+    mu_c = base["friction coefficient [-]"].to_numpy()
+    assert mu_c[-1] < mu_c[0] and base["asperity load share [-]"].max() < 0.2
