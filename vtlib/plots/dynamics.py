@@ -232,7 +232,8 @@ def spring_force_figure(case, cam_speed_rpm=1500.0, cam_step_deg=0.1, xlim=(90.0
     beside the static spring's ``F_0 + k x`` at the valve's lift (with the spring in several
     elements the two ends differ by the coil's inertia: surge). Bottom: the valve lift and its
     velocity around the closing, the closing impact (the first seat closure after the maximum
-    lift) marked with its seating velocity, and the bounces after it.
+    lift) marked with its seating velocity, and the bounces after it. Both panels shade the
+    cam contact's regimes (:func:`draw_regimes`).
 
     Returns
     -------
@@ -254,7 +255,11 @@ def spring_force_figure(case, cam_speed_rpm=1500.0, cam_step_deg=0.1, xlim=(90.0
     ax1.plot(f.index, seat, label="at the seat")
     ax1.plot(f.index, static, "k--", lw=0.8, label="static spring F0 + k x")
     ax1.set_ylabel("spring force [N]")
-    ax1.legend(fontsize=7)
+    for ax in (ax1, ax2):  # the cam contact's regimes, as on every cycle plot
+        draw_regimes(ax, f)
+    handles, _ = ax1.get_legend_handles_labels()
+    ax1.legend(handles=handles + regime_handles(f, prefix="shaded: "), fontsize=7, ncols=2,
+               loc="lower center", bbox_to_anchor=(0.42, 0.0))  # fmt: skip
     ax1.set_title(
         f"Valve spring in {train.spring.element_count} elements, {cam_speed_rpm:.0f} r/min",
         fontsize=9,
@@ -267,9 +272,10 @@ def spring_force_figure(case, cam_speed_rpm=1500.0, cam_step_deg=0.1, xlim=(90.0
             f"closing impact {r.seating_velocity:.3f} m/s; {r.bounce_count} bounce(s), "
             f"{1e6 * r.bounce_height:.1f} µm",
             (closing, 0.0),
-            xytext=(5, 20),
+            xytext=(-5, 20),
             textcoords="offset points",
             fontsize=7,
+            ha="right",
         )
     ax2.set_xlim(*xlim)
     ax2.set_xlabel("cam angle [deg]")
