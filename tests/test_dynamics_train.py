@@ -668,6 +668,9 @@ def test_step_check_names_the_step_that_resolves(dyn, law):
     assert f"up to {1.0 / (20 * r.settings.time_step):.0f} Hz" in note, "the resolved frequency"
     assert dynamics.step_note([fine]) is None
     assert dynamics.step_note([quiet]).startswith("The run (cam step 0.1 deg) resolves")
+    # the same check without a run, for a notebook's settings
+    assert dynamics.step_check(dyn, rpm, 0.1) == dynamics.step_entry(r)
+    assert dynamics.step_check(dyn, rpm, 0.999 * step) is None
 
 
 @pytest.mark.parametrize(

@@ -816,6 +816,34 @@ def step_entry(result):
     )
 
 
+def step_check(
+    dynamics, cam_speed_rpm, cam_step_deg, cutoff_frequency_hz=6000.0, steps_per_period=20.0
+):
+    """The step check of a run at ``cam_speed_rpm`` [r/min] and ``cam_step_deg`` [deg] without
+    running it, as :func:`step_entry` gives it for a run (None where the step resolves every
+    mode below the cut-off): for a notebook's :func:`step_note` over all its figures' settings.
+    ``dynamics``: :func:`prepare`'s result; the other arguments as :func:`simulate`'s."""
+    speed = V.positive("cam_speed_rpm", cam_speed_rpm, "r/min")
+    step = V.positive("cam_step_deg", cam_step_deg, "deg")
+    n_steps = max(int(round(360.0 / step)), 8)
+    omega = speed * TWO_PI / 60.0
+    dt = TWO_PI / n_steps / omega
+    freqs = np.asarray(dynamics.natural_frequencies_hz, dtype=float)
+    message, _ = _check_step(
+        freqs, dt, omega, cutoff_frequency_hz, steps_per_period, dynamics.alpha, dynamics.beta
+    )
+    if message is None:
+        return None
+    top = float(freqs[(freqs > 0.0) & (freqs <= cutoff_frequency_hz)].max())
+    return (
+        1.0 / (steps_per_period * dt),
+        top,
+        360.0 / n_steps,
+        float(cutoff_frequency_hz),
+        float(steps_per_period),
+    )
+
+
 def step_note(results) -> str | None:
     """One note for a set of runs whose steps do not resolve the train's modes below the
     cut-off, saying what that means for what they show; None if every step resolves them.
