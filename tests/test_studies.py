@@ -348,6 +348,14 @@ def test_a_verdict_within_the_cycle_spread_says_so():
     assert table.loc["C4", "beyond the spread"] == "yes"
     wide = studies.paper_conclusions(_crafted_sweep(*args, spread=0.15))
     assert wide.loc["C1", "beyond the spread"] == "no"
+    # C2's upturn (1600 -> 4000 N over 3000 -> 3500 r/min, slope 5.9 against the rule's 3)
+    # read with the peak force's spread alone: 20 % keeps it (slope 3.3), 25 % turns it (2.6)
+    for share, beyond in ((0.20, "yes"), (0.25, "no")):
+        sweep = _crafted_sweep(*args)
+        sweep.spread["peak contact force [N]"] = share * sweep.summary["peak contact force [N]"]
+        table = studies.paper_conclusions(sweep)
+        assert table.loc["C2", "holds"] == "yes"
+        assert table.loc["C2", "beyond the spread"] == beyond, (share, table.loc["C2"].to_dict())
 
 
 def test_cycle_spread_is_the_range_of_each_summary_figure_over_the_cycles():

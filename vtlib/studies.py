@@ -996,6 +996,17 @@ def paper_conclusions(
             band2 = bool(worst >= c2_min_rise) if holds2 else bool(best < c2_min_rise)
         else:
             band2 = True
+        if holds2 and band2:
+            # the upturn itself beyond the spread: its slope with the two peak forces moved
+            # towards each other within their spreads (the landing impacts above the jump)
+            col = "peak contact force [N]"
+            f_lo, f_hi = (float(wet.loc[n, col]) for n in (low, high))
+            s_lo, s_hi = _spread_values(wet_sp, [low, high], col)
+            if f_hi - s_hi > 0.0:
+                slope = math.log((f_hi - s_hi) / (f_lo + s_lo)) / math.log(high / low)
+                band2 = bool(slope > crit.max_log_slope)
+            else:
+                band2 = False
         gives2 = (
             f"peak force turns sharply upward between {low:.0f} and {high:.0f} r/min; "
             f"median K_oil above it at most {'+' if rise >= 0 else ''}{100 * rise:.0f}% "
