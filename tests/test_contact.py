@@ -493,6 +493,36 @@ def test_combined_stiffness_is_the_jacobian_of_the_total_law_at_the_nose(cycle_f
     )
 
 
+@pytest.mark.parametrize("rpm", [1000.0, 3000.0])
+def test_cycle_frame_flags_each_angles_regime(cycle_frames, rpm):
+    """The lubrication regime per angle, as in the dynamics' frame: separated where unloaded,
+    reversal where |u_e| is below the reversal speed, else mixed below lambda 3; the stiff film
+    where K_oil exceeds 10 K_d."""
+    from vtlib.dynamics.contact_law import STIFF_FILM_RATIO
+    from vtlib.ehl.cycle import REVERSAL_FLAG
+    from vtlib.ehl.evaluator.lookup import REVERSAL_SPEED
+    from vtlib.ehl.mixed import SMOOTH_MIXED_LAMBDA
+
+    case, frames = cycle_frames
+    f = frames[rpm]
+    reg, unloaded = f["regime"], f["unloaded"]
+    assert (reg[unloaded] == "separated").all() and (reg[~unloaded] != "separated").all()
+    reversal = ~unloaded & (f["u_e [m/s]"].abs() < REVERSAL_SPEED)
+    assert reversal.sum() >= 2, "the reversal over the nose"
+    assert (reg[reversal] == "reversal").all() and (reg[~reversal] != "reversal").all()
+    assert f.loc[reversal, "flag"].str.contains(REVERSAL_FLAG, regex=False).all()
+    film = ~unloaded & ~reversal
+    lam = f["lambda [-]"]
+    np.testing.assert_allclose(
+        lam[~unloaded], f.loc[~unloaded, "h_min [m]"] / case.train.cam_tappet.composite_roughness
+    )
+    mixed = film & (lam < SMOOTH_MIXED_LAMBDA)
+    assert mixed.sum() > 100 and (film & ~mixed).sum() > 20, "both regimes over the event"
+    assert (reg[mixed] == "mixed").all() and (reg[film & ~mixed] == "full film").all()
+    stiff = (f["K_oil [N/m]"] > STIFF_FILM_RATIO * f["K_d [N/m]"]).to_numpy()
+    assert (f["stiff film"].to_numpy() == stiff).all() and stiff.sum() > 100
+
+
 def test_stiffness_over_cycle_rejects_bad_speed():
     with pytest.raises(ValueError, match="cam_speed_rpm"):
         c.stiffness_over_cycle(cam_speed_rpm=0.0)

@@ -13,6 +13,7 @@ import vtlib
 from vtlib import dynamics
 from vtlib.dynamics import contact_law as CL
 from vtlib.dynamics.contact_law import FilmInfo, FilmLaw
+from vtlib.ehl import mixed as mixed_law
 from vtlib.ehl.reference import SQUEEZE_CYLINDER_COEFFICIENT, rigid_squeeze_film_load
 
 
@@ -123,8 +124,8 @@ def test_regime_flags_follow_their_definitions(run_2000, case):
     assert np.all(np.min(np.abs(theta[rev][:, None] - crossings[None, :]), axis=1) < 4.0)
     share = f["asperity load share [-]"]
     film = loaded & ~rev
-    assert (reg[film & (share >= CL.BOUNDARY_SHARE)] == "boundary").all()
-    mixed = film & (share >= CL.FULL_FILM_SHARE) & (share < CL.BOUNDARY_SHARE)
+    assert (reg[film & (share >= mixed_law.BOUNDARY_SHARE)] == "boundary").all()
+    mixed = film & (share >= mixed_law.FULL_FILM_SHARE) & (share < mixed_law.BOUNDARY_SHARE)
     assert (reg[mixed] == "mixed").all() and (reg[film & (share < 0.01)] == "full film").all()
     assert mixed.sum() > 100, "the default cam runs in mixed lubrication over the nose"
     stiff = f["K_fa [N/m]"] > CL.STIFF_FILM_RATIO * f["K_d [N/m]"]

@@ -120,6 +120,8 @@ def test_reversal_is_a_squeeze_film_marched_under_the_load():
     flags = frame["flag"].to_numpy()
     assert all("reversal: quasi-steady invalid" in f for f in flags[slow]), "flagged"
     assert not any("reversal" in f for f in flags[~slow]), "only there"
+    regime = frame["regime"].to_numpy()
+    assert (regime[slow] == "reversal").all() and set(regime[~slow]) <= {"mixed", "full film"}
     v = frame["squeeze velocity [m/s]"].to_numpy()
     assert np.all(v[slow] > 0.0) and np.all(np.isnan(v[~slow])), "an approach velocity there"
     h_s = frame["h_s [m]"].to_numpy()

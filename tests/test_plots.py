@@ -134,6 +134,46 @@ def test_the_shaded_regimes_have_a_key_and_a_dry_film_panel_says_why(case):
     assert any("no oil film" in t.get_text() for t in film_panel.texts), "the dry film panel"
 
 
+def _shade_colours(ax):
+    """The RGB colours of an Axes' patches (its shades and bands)."""
+    return {tuple(np.round(p.get_facecolor()[:3], 6)) for p in ax.patches if p.get_fill()}
+
+
+def _rgb(colour):
+    return tuple(np.round(matplotlib.colors.to_rgb(colour), 6))
+
+
+def test_the_ehl_cycle_plots_shade_the_regimes_they_key(case):
+    """Notebooks 03 and 04: a cycle plot of one frame shades its regimes and keys them; a plot
+    overlaying several frames draws a band per frame, its key naming the regimes present."""
+    from vtlib import ehl
+
+    g = case.train.cam_tappet
+    fig, frame = plots.contact.stiffness_over_cycle_figure(case, cam_speeds_rpm=(2000.0,))
+    ax = fig.axes[0]
+    present = set(frame["regime"]) & set(plots.dynamics.REGIME_SHADES)
+    assert {"mixed", "reversal", "separated"} <= present, "the default cam's regimes at 2000"
+    shades = _shade_colours(ax)
+    for name in present:
+        assert _rgb(plots.dynamics.REGIME_SHADES[name][0]) in shades, f"{name} shaded"
+    assert frame["stiff film"].any()
+    assert _rgb(plots.dynamics.STIFF_FILM_STRIP[0]) in shades, "the stiff-film strip"
+    keyed = {t.get_text() for t in ax.get_legend().get_texts()}
+    assert {f"shaded: {n}" for n in present} | {
+        f"shaded: {plots.dynamics.STIFF_FILM_LABEL}"
+    } <= keyed
+    a = plots.ehl._cycle(case, 2000.0, 1.0, evaluator=ehl.film_evaluator(case.lubricant, g.e_prime))
+    frames = {"a": a, "b": a.assign(regime="full film")}  # b: a frame of another regime
+    _, bands = plt.subplots()
+    plots.dynamics.draw_regime_bands(bands, frames)
+    keyed = {t.get_text() for t in bands.get_legend().get_texts()}
+    assert keyed == set(frames["a"]["regime"]) | {"full film"}
+    assert [t.get_text() for t in bands.get_yticklabels()] == ["a", "b"]
+    colours = _shade_colours(bands)
+    for name in set(frames["a"]["regime"]) & set(plots.dynamics.REGIME_SHADES):
+        assert _rgb(plots.dynamics.REGIME_SHADES[name][0]) in colours, f"{name} in a band"
+
+
 def test_a_film_quantity_of_the_dry_run_is_said_in_its_panel_not_keyed(case):
     """Notebook 07's cycle figures: the dry run has no K_oil; its panel says so, and the key
     names only what is drawn (an entry for an empty line reads as a missing curve) and all of

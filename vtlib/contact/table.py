@@ -607,18 +607,21 @@ def stiffness_over_cycle(
     -------
     pandas.DataFrame
         ``cam_angle [deg]``, ``force [N]``, ``radius [m]``, ``u_e [m/s]``, ``h_c [m]``,
-        ``K_oil [N/m]``, ``K_d [N/m]``, ``K_c [N/m]``, ``EHL regime`` (docs/model.md section 8:
-        force > 5 % and |u_e| > 5 % of their cycle maxima), ``unloaded`` (force below 1 % of
-        the static preload force through the rocker ratio, docs/model.md section 5: film and
-        stiffness NaN), ``flag``. K_oil keeps its sign: where the film thickens with load
-        (dh/dw > 0, the central film's in the piezoviscous-rigid transition) it is negative,
-        flagged ``"K_oil < 0"``, and K_c is NaN there (a negative spring is no member of a
-        series of springs).
+        ``h_min [m]``, ``lambda [-]`` (h_min over the composite roughness), ``K_oil [N/m]``, ``K_d [N/m]``, ``K_c [N/m]``, ``regime`` (the lubrication regime of
+        ``vtlib.ehl.cycle``), ``stiff film`` (K_oil above 10 K_d: K_c within 9 % of K_d, the
+        film's stiffness not informative, as in the dynamics), ``EHL regime`` (docs/model.md
+        section 8: force > 5 % and |u_e| > 5 % of their cycle maxima), ``unloaded`` (force
+        below 1 % of the static preload force through the rocker ratio, docs/model.md section
+        5: film and stiffness NaN), ``flag``. K_oil keeps its sign: where the film thickens
+        with load (dh/dw > 0, the central film's in the piezoviscous-rigid transition) it is
+        negative, flagged ``"K_oil < 0"``, and K_c is NaN there (a negative spring is no
+        member of a series of springs).
     """
     import pandas as pd
 
     from vtlib import ehl
     from vtlib.dynamics import prepare, rigid_train_force
+    from vtlib.dynamics.contact_law import STIFF_FILM_RATIO
 
     if case is None:
         from vtlib.case import load_case
@@ -668,6 +671,8 @@ def stiffness_over_cycle(
     k_c = np.full(F.shape, np.nan)
     ok = np.isfinite(k_oil) & ~negative & np.isfinite(k_d)
     k_c[ok] = combined_stiffness(k_oil[ok], k_d[ok])
+    stiff = np.isfinite(k_oil) & np.isfinite(k_d)
+    stiff[stiff] = k_oil[stiff] > STIFF_FILM_RATIO * k_d[stiff]
     return pd.DataFrame(
         {
             "cam_angle [deg]": film["cam_angle [deg]"].to_numpy(),
@@ -675,9 +680,13 @@ def stiffness_over_cycle(
             "radius [m]": R,
             "u_e [m/s]": film["u_e [m/s]"].to_numpy(),
             "h_c [m]": film["h_c [m]"].to_numpy(),
+            "h_min [m]": film["h_min [m]"].to_numpy(),
+            "lambda [-]": film["lambda [-]"].to_numpy(),
             "K_oil [N/m]": k_oil,
             "K_d [N/m]": k_d,
             "K_c [N/m]": k_c,
+            "regime": film["regime"].to_numpy(),
+            "stiff film": stiff,
             "EHL regime": film["EHL regime"].to_numpy(),
             "unloaded": unloaded,
             "flag": flags,

@@ -90,7 +90,12 @@ import math
 from typing import NamedTuple
 
 from vtlib.dynamics.newmark import CamSolution
-from vtlib.ehl.mixed import FILM_DEFINITIONS, NEGLIGIBLE_SHARE, LoadSharing
+from vtlib.ehl.mixed import (
+    FILM_DEFINITIONS,
+    NEGLIGIBLE_SHARE,
+    LoadSharing,
+    film_regime,
+)
 from vtlib.ehl.reference import SQUEEZE_CYLINDER_COEFFICIENT
 
 REVERSAL_TRANSIT = 1.0
@@ -736,15 +741,6 @@ class FilmLaw:
 
 # ---------------------------------------------------------------- the frame's columns
 
-FULL_FILM_SHARE = 0.01
-"""Asperity load share below which an angle is 'full film' (load-sharing law)."""
-
-BOUNDARY_SHARE = 0.9
-"""Asperity load share from which an angle is 'boundary' (load-sharing law)."""
-
-SMOOTH_MIXED_LAMBDA = 3.0
-"""lambda = h_min/sigma below which the smooth-film law calls an angle 'mixed'."""
-
 STIFF_FILM_RATIO = 10.0
 """K_fa above this multiple of K_d: the film is much stiffer than the dry contact, K_c within
 9 % of K_d, and its stiffness is not informative ('stiff film')."""
@@ -755,25 +751,18 @@ REGIMES = ("separated", "dry", "reversal", "boundary", "mixed", "full film")
 
 def regime(info, unloaded, oil, smooth, sigma):
     """The lubrication regime of one step (``REGIMES``): separated (unloaded), dry (no film),
-    reversal (the film from squeeze alone: the quasi-steady law is invalid), then by the
-    asperities' load share (boundary >= ``BOUNDARY_SHARE``, mixed >= ``FULL_FILM_SHARE``,
-    else full film) or, for the smooth-film law, by lambda (mixed below
-    ``SMOOTH_MIXED_LAMBDA``)."""
+    then :func:`vtlib.ehl.mixed.film_regime` (reversal, then by the asperities' load share or,
+    for the smooth-film law, by lambda)."""
     if unloaded:
         return "separated"
     if not oil:
         return "dry"
     if info is None:
         return "separated"
-    if info.reversal:
-        return "reversal"
     if smooth:
         lam = info.h_min / sigma if sigma else math.inf
-        return "mixed" if lam < SMOOTH_MIXED_LAMBDA else "full film"
-    share = info.asperity_share
-    if share >= BOUNDARY_SHARE:
-        return "boundary"
-    return "mixed" if share >= FULL_FILM_SHARE else "full film"
+        return film_regime(info.reversal, lam=lam)
+    return film_regime(info.reversal, share=info.asperity_share)
 
 
 def frame_columns(law, infos, tappet_force, threshold, lift, base_radius, omega, sigma):

@@ -34,6 +34,11 @@ Rules, each flagged in the ``flag`` column and never raising mid-cycle:
   not resolved; its magnitude is then over 50 w L/h_s, far stiffer than the dry contact);
 - ``no convergence``: the solver failed (after a cold restart); NaN.
 
+The ``regime`` column is the lubrication regime of each angle, as in the dynamics' frame
+(:func:`vtlib.ehl.mixed.film_regime`; the film here is the smooth film, so by lambda):
+``separated`` (unloaded), ``reversal``, ``mixed`` (lambda below 3), ``full film``, and
+``unsolved`` where no film was found (``no convergence``, NaN film).
+
 The ``EHL regime`` column marks the angles used for scalar summaries (docs/model.md section 8):
 force above 5 % of its cycle maximum and |u_e| above 5 % of its cycle maximum.
 """
@@ -48,6 +53,7 @@ import pandas as pd
 from vtlib import _validate as V
 from vtlib.cam import flat_tappet_kinematics
 from vtlib.ehl.evaluator.lookup import REVERSAL_SPEED
+from vtlib.ehl.mixed import film_regime
 from vtlib.ehl.reference import hertz_half_width, rigid_squeeze_film_load
 from vtlib.ehl.solver import (
     MIN_AUTO_NODES,
@@ -178,7 +184,8 @@ def cycle(
         (-L dw/dh_min), ``K_oil [N/m]`` (``definition``'s), ``K_approach [N/m]`` (L dw/d delta,
         total approach: not to be put in series with K_d; direct solves only),
         ``squeeze velocity [m/s]`` (the reversal's approach velocity V; direct solves only),
-        ``lambda [-]``, ``traction [N]``, ``M [-]``, ``EHL regime``, ``unloaded``, ``flag``.
+        ``lambda [-]``, ``traction [N]``, ``M [-]``, ``regime`` (module docstring),
+        ``EHL regime``, ``unloaded``, ``flag``.
     """
     n = V.positive("cam_speed_rpm", cam_speed_rpm, "r/min")
     L = V.positive("cam_width", cam_width, "m")
@@ -320,6 +327,9 @@ def cycle(
                 fl.append("h_s load-independent within resolution")
         cols["lam"][i] = cols["h_min"][i] / roughness
         flags[i] = ", ".join(fl)
+    lubrication = [
+        _regime(u, f, lam) for u, f, lam in zip(unloaded, flags, cols["lam"], strict=True)
+    ]
     regime = (force > 0.05 * np.max(force)) & (np.abs(ue_all) > 0.05 * np.max(np.abs(ue_all)))
     k_cols = {
         "K_oil_separation [N/m]": cols["Ks"],
@@ -346,11 +356,23 @@ def cycle(
             "lambda [-]": cols["lam"],
             "traction [N]": cols["tr"],
             "M [-]": cols["M"],
+            "regime": lubrication,
             "EHL regime": regime & ~unloaded,
             "unloaded": unloaded,
             "flag": flags,
         }
     )
+
+
+def _regime(unloaded, flag, lam):
+    """The ``regime`` of one angle (module docstring)."""
+    if unloaded:
+        return "separated"
+    if REVERSAL_FLAG in flag:
+        return film_regime(True)
+    if not math.isfinite(lam):
+        return "unsolved"
+    return film_regime(False, lam=lam)
 
 
 def quasi_steady_films(frame, e_prime, lubricant):

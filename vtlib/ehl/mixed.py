@@ -422,3 +422,29 @@ __all__ = [
     "gt_fit",
     "gt_integral",
 ]
+
+
+# ---------------------------------------------------------------- regimes
+
+FULL_FILM_SHARE = 0.01
+"""Asperity load share below which an angle is 'full film' (load-sharing law)."""
+
+BOUNDARY_SHARE = 0.9
+"""Asperity load share from which an angle is 'boundary' (load-sharing law)."""
+
+SMOOTH_MIXED_LAMBDA = 3.0
+"""lambda = h_min/sigma below which the smooth-film law calls an angle 'mixed'."""
+
+
+def film_regime(reversal, lam=None, share=None):
+    """The lubrication regime of a loaded, lubricated contact: 'reversal' (the film from
+    squeeze alone: the quasi-steady law is invalid), then by the asperities' load ``share``
+    (boundary >= ``BOUNDARY_SHARE``, mixed >= ``FULL_FILM_SHARE``, else full film) or, without
+    a load-sharing state, by ``lam`` = h_min/sigma (mixed below ``SMOOTH_MIXED_LAMBDA``)."""
+    if reversal:
+        return "reversal"
+    if share is not None:
+        if share >= BOUNDARY_SHARE:
+            return "boundary"
+        return "mixed" if share >= FULL_FILM_SHARE else "full film"
+    return "mixed" if lam < SMOOTH_MIXED_LAMBDA else "full film"

@@ -11,6 +11,7 @@ import pandas as pd
 
 from vtlib import cam, contact
 from vtlib.plots._common import scalars_frame
+from vtlib.plots.dynamics import draw_regimes, regime_handles
 
 
 def _axes(ax, **kw):
@@ -94,13 +95,6 @@ def draw_table_stiffness(table, width, axes=None, n_curves=5):
     return axes
 
 
-def _runs(mask):
-    """(start, stop) index pairs of the True runs of a boolean array."""
-    m = np.concatenate(([False], np.asarray(mask, dtype=bool), [False]))
-    edges = np.flatnonzero(np.diff(m.astype(int)))
-    return list(zip(edges[::2], edges[1::2] - 1, strict=True))
-
-
 def draw_stiffness_over_cycle(frames, axes=None, angle_range_deg=(90.0, 270.0)):
     """K_oil, K_d and K_c [MN/m] on a log axis over the cam angle, one panel per speed.
 
@@ -110,21 +104,18 @@ def draw_stiffness_over_cycle(frames, axes=None, angle_range_deg=(90.0, 270.0)):
     axes : sequence of Axes or None
     angle_range_deg : (float, float)  [deg]  shown cam angles
 
-    Shaded: the EHL regime (docs/model.md section 8). Grey: unloaded angles (no film). Dotted
-    lines: the entrainment floor (u_e near 0). Crosses: -K_oil where K_oil < 0 (the film
-    thickens with load there; no K_c).
+    Shaded: the lubrication regimes of the frame's ``regime`` (``vtlib.plots.dynamics.
+    REGIME_SHADES``; separated: unloaded, no film), and a strip at the top where the film is
+    much stiffer than the dry contact (``stiff film``). Dotted lines: the entrainment floor
+    (u_e near 0). Crosses: -K_oil where K_oil < 0 (the film thickens with load there; no K_c).
     """
     if axes is None:
         _, axes = plt.subplots(len(frames), 1, figsize=(7, 3.2 * len(frames)), sharex=True)
     axes = np.atleast_1d(axes)
     for ax, (rpm, f) in zip(axes, frames.items(), strict=True):
         deg = f["cam_angle [deg]"].to_numpy()
-        step = float(np.median(np.diff(deg))) if deg.size > 1 else 1.0
         k_oil = f["K_oil [N/m]"].to_numpy() / 1e6
-        for i, j in _runs(f["EHL regime"]):
-            ax.axvspan(deg[i] - step / 2, deg[j] + step / 2, color="tab:green", alpha=0.12, lw=0)
-        for i, j in _runs(f["unloaded"]):
-            ax.axvspan(deg[i] - step / 2, deg[j] + step / 2, color="0.85", lw=0)
+        draw_regimes(ax, f)
         for a in deg[f["flag"].str.contains("entrainment floor").to_numpy()]:
             ax.axvline(a, color="tab:purple", ls=":", lw=0.8)
         ax.semilogy(deg, np.where(k_oil > 0, k_oil, np.nan), "-", color="tab:blue", label="K_oil")
@@ -140,7 +131,8 @@ def draw_stiffness_over_cycle(frames, axes=None, angle_range_deg=(90.0, 270.0)):
         ax.set_ylabel("stiffness [MN/m]")
         ax.set_title(f"{rpm:g} r/min", fontsize=9)
         ax.grid(True, which="both", lw=0.3)
-    axes[0].legend(fontsize=8, ncol=2, loc="lower center")
+        handles = ax.get_legend_handles_labels()[0] + regime_handles(f, prefix="shaded: ")
+        ax.legend(handles=handles, fontsize=7, ncol=2, loc="lower center")
     return axes
 
 
@@ -352,7 +344,11 @@ def stiffness_over_cycle_figure(case, cam_speeds_rpm=(1000.0, 3000.0)):
     frames = {n: contact.stiffness_over_cycle(case, n) for n in cam_speeds_rpm}
     fig, axes = plt.subplots(1, len(frames), figsize=(10, 4), squeeze=False)
     draw_stiffness_over_cycle(frames, axes=axes[0])
-    fig.suptitle("green: EHL regime, grey: unloaded, dotted: entrainment floor", fontsize=9)
+    fig.suptitle(
+        "shaded: lubrication regime (separated: unloaded), top strip: stiff film, "
+        "dotted: entrainment floor",
+        fontsize=9,
+    )
     fig.tight_layout()
     data = pd.concat({f"{n:.0f} r/min": f for n, f in frames.items()}, names=["cam speed"])
     return fig, data

@@ -91,15 +91,73 @@ def _spans(x, on):
     return [(x[a] - half, x[b - 1] + half) for a, b in zip(edges[::2], edges[1::2], strict=True)]
 
 
+def _cam_angles(frame):
+    """A frame's cam angles [deg]: its ``cam_angle [deg]`` column, else its index."""
+    if "cam_angle [deg]" in frame.columns:
+        return frame["cam_angle [deg]"].to_numpy(dtype=float)
+    return frame.index.to_numpy(dtype=float)
+
+
+BAND_OPACITY = 3.0
+"""How much more opaque a regime is in :func:`draw_regime_bands` than shaded over a panel."""
+
+
+def _band_patch(x, y, width, name=None, label=None):
+    """One rectangle of a regime band: ``name``'s colour (``REGIME_SHADES``), or an outline."""
+    if name is None:
+        return plt.Rectangle((x, y), width, 0.8, fill=False, ec="0.4", lw=0.6, label=label)
+    colour, alpha = REGIME_SHADES[name]
+    return plt.Rectangle(
+        (x, y), width, 0.8, color=colour, alpha=min(1.0, BAND_OPACITY * alpha), lw=0, label=label
+    )
+
+
+def draw_regime_bands(ax, frames, regimes=tuple(REGIME_SHADES)):
+    """The regime of several frames (dict label -> frame with a ``regime`` column) as one band
+    per label over the cam angle, top to bottom, in the colours of ``REGIME_SHADES`` (more
+    opaque); full film is left clear. For figures that overlay several frames' curves, where
+    one panel cannot be shaded for all of them.
+
+    Returns the Axes, with a key of the regimes present (full film included).
+    """
+    present = set()
+    for k, frame in enumerate(frames.values()):
+        x = _cam_angles(frame)
+        reg = frame["regime"].to_numpy()
+        present |= set(reg)
+        half = 0.5 * (x[1] - x[0]) if x.size > 1 else 0.5
+        ax.add_patch(_band_patch(x[0] - half, k - 0.4, x[-1] - x[0] + 2 * half))
+        for name in regimes:
+            for a, b in _spans(x, reg == name):
+                ax.add_patch(_band_patch(a, k - 0.4, b - a, name))
+    ax.set_yticks(range(len(frames)), list(frames), fontsize=8)
+    ax.set_ylim(len(frames) - 0.5, -0.5)
+    ax.tick_params(axis="y", length=0)
+    handles = [_band_patch(0, 0, 1, n, label=n) for n in regimes if n in present]
+    if "full film" in present:
+        handles.append(_band_patch(0, 0, 1, label="full film"))
+    ax.legend(
+        handles=handles,
+        fontsize=7,
+        loc="upper left",
+        bbox_to_anchor=(1.0, 1.0),
+        title="regime",
+        title_fontsize=7,
+    )
+    return ax
+
+
 def draw_regimes(ax, frame, regimes=tuple(REGIME_SHADES), legend=False, stiff_film=True):
-    """Shade the cam angles of each regime (``REGIME_SHADES``) of a simulation frame, and mark
-    its ``stiff film`` angles with a strip at the panel's top (``STIFF_FILM_STRIP``).
+    """Shade the cam angles of each regime (``REGIME_SHADES``) of a frame with a ``regime``
+    column (a simulation's, indexed by cam angle, or one with a ``cam_angle [deg]`` column:
+    ``vtlib.ehl.cycle``, ``vtlib.contact.stiffness_over_cycle``), and mark its ``stiff film``
+    angles with a strip at the panel's top (``STIFF_FILM_STRIP``).
 
     Returns the Axes; with ``legend`` a small legend of the shaded regimes present.
     """
     if "regime" not in frame.columns:
         return ax
-    x = frame.index.to_numpy(dtype=float)
+    x = _cam_angles(frame)
     reg = frame["regime"].to_numpy()
     for name in regimes:
         colour, alpha = REGIME_SHADES[name]

@@ -16,6 +16,7 @@ import pandas as pd
 from vtlib import cam, dynamics, ehl
 from vtlib.ehl.cycle import quasi_steady_films
 from vtlib.plots._common import scalars_frame
+from vtlib.plots.dynamics import draw_regime_bands, draw_regimes, regime_handles
 
 EVENT_DEG = (100.0, 260.0)
 """Cam angles of the valve event drawn [deg] (lash taken up on the ramps at about 105 and
@@ -56,7 +57,7 @@ def draw_cycle(frames, quantity, ax=None, scale=1.0, ylabel=None, regime_only=Tr
     """One column of :func:`vtlib.ehl.cycle` frames against cam angle, one line per label.
 
     ``frames``: dict label -> DataFrame; ``regime_only`` leaves out the angles outside the
-    EHL regime.
+    EHL regime. The lubrication regimes are drawn apart (:func:`cycle_axes`).
     """
     if ax is None:
         _, ax = plt.subplots(figsize=(6.5, 3))
@@ -69,6 +70,32 @@ def draw_cycle(frames, quantity, ax=None, scale=1.0, ylabel=None, regime_only=Tr
     ax.set_ylabel(ylabel or quantity)
     ax.legend(fontsize=8)
     return ax
+
+
+def cycle_axes(n_panels, frames, width=12.0, height=3.2):
+    """A figure of ``n_panels`` cycle panels side by side, each over a band panel of the
+    lubrication regime of every frame (``frames``: dict label -> :func:`vtlib.ehl.cycle`
+    frame; ``vtlib.plots.dynamics.draw_regime_bands``), the x axis shared down each column.
+
+    Returns (Figure, the cycle panels' Axes, the band panels' Axes).
+    """
+    band_height = 0.3 + 0.22 * len(frames)
+    fig, axs = plt.subplots(
+        2,
+        n_panels,
+        figsize=(width, height + band_height),
+        sharex="col",
+        squeeze=False,
+        gridspec_kw={"height_ratios": [height, band_height]},
+    )
+    for k, ax in enumerate(axs[1]):
+        draw_regime_bands(ax, frames)
+        ax.set_xlabel("cam angle [deg]")
+        if k < n_panels - 1:
+            ax.get_legend().remove()
+    for ax in axs[0]:
+        ax.tick_params(labelbottom=False)
+    return fig, axs[0], axs[1]
 
 
 def draw_reference_comparison(loads, ours, refs, ax=None, ylabel="film [µm]"):
@@ -208,7 +235,8 @@ def contacts_figure(case, cam_speed_rpm=2000.0, cam_angles_deg=(118.0, 132.0, 16
 
 def cycle_figure(case, cam_speeds_rpm=(500.0, 2000.0, 3500.0), cam_step_deg=1.0, max_workers=1):
     """h_s (the film's share of the approach), h_min and K_oil = -L dw/dh_s over the event at
-    several speeds (direct solves at every angle, EHL-regime angles drawn).
+    several speeds (direct solves at every angle, EHL-regime angles drawn), over bands of
+    each speed's lubrication regime (the frame's ``regime``: by lambda, the film here smooth).
 
     Parameters
     ----------
@@ -232,32 +260,26 @@ def cycle_figure(case, cam_speeds_rpm=(500.0, 2000.0, 3500.0), cam_step_deg=1.0,
             frames = {
                 f"{s:.0f} r/min": f.result() for s, f in zip(cam_speeds_rpm, futures, strict=True)
             }
-    fig, axs = plt.subplots(1, 3, figsize=(12, 3.2))
+    fig, axs, _ = cycle_axes(3, frames)
     draw_cycle(frames, "h_s [m]", ax=axs[0], scale=1e6, ylabel="h_s [µm]")
     draw_cycle(frames, "h_min [m]", ax=axs[1], scale=1e6, ylabel="h_min [µm]")
     draw_cycle(
         frames, "K_oil_separation [N/m]", ax=axs[2], scale=1e-6, ylabel="K_oil(h_s) [MN/m] (log)"
     )
     axs[2].set_yscale("log")
+    for ax in axs:
+        ax.set_xlabel("")
     fig.tight_layout()
     return fig, pd.concat(frames, names=["cam speed"])
-
-
-def _shade_reversal(ax, frame):
-    """Grey bands over the angles flagged ``reversal`` in a :func:`vtlib.ehl.cycle` frame."""
-    deg = frame["cam_angle [deg]"].to_numpy()
-    rev = frame["flag"].astype(str).str.contains("reversal").to_numpy()
-    step = float(np.median(np.diff(deg))) if deg.size > 1 else 1.0
-    for a in deg[rev]:
-        ax.axvspan(a - step / 2, a + step / 2, color="0.85", lw=0)
 
 
 def film_definitions_figure(case, cam_speed_rpm=2000.0, cam_step_deg=1.0):
     """The three film definitions side by side over the event (direct solves, rigid-train
     force): the film's share of the approach h_s, the central film h_c and the minimum film
     h_min, and the oil film stiffness -L dw/dh of each (absolute values on a log axis,
-    crosses where negative: the central film's in the piezoviscous-rigid transition). Grey:
-    the entrainment reversal, where the film is a squeeze film (docs/model.md section 5.3).
+    crosses where negative: the central film's in the piezoviscous-rigid transition). Shaded:
+    the lubrication regimes (the frame's ``regime``), among them the entrainment reversal,
+    where the film is a squeeze film (docs/model.md section 5.3).
 
     Returns
     -------
@@ -286,9 +308,13 @@ def film_definitions_figure(case, cam_speed_rpm=2000.0, cam_step_deg=1.0):
             axs[1].semilogy(deg[neg], -k[neg], "x", ms=4, color=color, label=f"-({label}) < 0")
     axs[1].set_ylabel("K_oil [MN/m]")
     for ax in axs:
-        _shade_reversal(ax, frame)
+        draw_regimes(ax, frame)
         ax.set_xlabel("cam angle [deg]")
         ax.legend(fontsize=7)
+    axs[0].legend(
+        handles=axs[0].get_legend_handles_labels()[0] + regime_handles(frame, prefix="shaded: "),
+        fontsize=7,
+    )
     fig.tight_layout()
     return fig, frame
 
@@ -355,7 +381,8 @@ def reversal_figure(case, cam_speed_rpm=2000.0, cam_angles_deg=None):
     approach h_s from the squeeze film marched under the rigid-train force (direct solves with
     the squeeze term, docs/model.md section 5.3) against the quasi-steady films, the direct
     solve without squeeze at the actual u_e and the fast evaluator's (at its entrainment
-    floor below 0.05 m/s), and the squeeze film's approach velocity.
+    floor below 0.05 m/s), and the squeeze film's approach velocity. Shaded: the direct
+    march's lubrication regimes (its ``regime``).
 
     Returns
     -------
@@ -401,9 +428,12 @@ def reversal_figure(case, cam_speed_rpm=2000.0, cam_angles_deg=None):
     ax2.set_ylabel("approach velocity V [mm/s]", color="C3")
     axs[1].set_ylabel("u_e [m/s]")
     for ax in axs:
-        _shade_reversal(ax, march)
+        draw_regimes(ax, march)
         ax.set_xlabel("cam angle [deg]")
-    axs[0].legend(fontsize=7)
+    axs[0].legend(
+        handles=axs[0].get_legend_handles_labels()[0] + regime_handles(march, prefix="shaded: "),
+        fontsize=7,
+    )
     fig.tight_layout()
     return fig, data
 
@@ -464,7 +494,7 @@ def film_formulas_figure(case, n_loads=7, radius_m=0.02, entrainment_velocity_m_
 def evaluator_figure(case, cam_speed_rpm=2000.0, cam_step_deg=1.0):
     """h_s (the default film definition) over the event from the fast film evaluator
     (``vtlib.ehl.film_evaluator``, what the dynamics uses) against direct solves, under the
-    rigid-train force.
+    rigid-train force, over bands of each one's lubrication regime.
 
     Returns
     -------
@@ -474,14 +504,10 @@ def evaluator_figure(case, cam_speed_rpm=2000.0, cam_step_deg=1.0):
     g = case.train.cam_tappet
     direct = _cycle(case, cam_speed_rpm, cam_step_deg)
     fast = _cycle(case, cam_speed_rpm, cam_step_deg, ehl.film_evaluator(case.lubricant, g.e_prime))
-    fig, ax = plt.subplots(figsize=(6.5, 3))
-    draw_cycle(
-        {"direct": direct, "evaluator": fast},
-        "h_s [m]",
-        ax=ax,
-        scale=1e6,
-        ylabel=f"h_s [µm] at {cam_speed_rpm:.0f} r/min",
-    )
+    frames = {"direct": direct, "evaluator": fast}
+    fig, (ax,), _ = cycle_axes(1, frames, width=7.5, height=3.0)
+    draw_cycle(frames, "h_s [m]", ax=ax, scale=1e6, ylabel=f"h_s [µm] at {cam_speed_rpm:.0f} r/min")
+    ax.set_xlabel("")
     fig.tight_layout()
     return fig, pd.concat({"direct": direct, "evaluator": fast}, names=["solver"])
 
