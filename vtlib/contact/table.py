@@ -607,7 +607,8 @@ def stiffness_over_cycle(
     -------
     pandas.DataFrame
         ``cam_angle [deg]``, ``force [N]``, ``radius [m]``, ``u_e [m/s]``, ``h_c [m]``,
-        ``h_min [m]``, ``lambda [-]`` (h_min over the composite roughness), ``K_oil [N/m]``, ``K_d [N/m]``, ``K_c [N/m]``, ``regime`` (the lubrication regime of
+        ``h_min [m]``, ``lambda [-]`` (h_min over the composite roughness), ``K_oil [N/m]``,
+        ``K_d [N/m]``, ``K_c [N/m]``, ``regime`` (the lubrication regime of
         ``vtlib.ehl.cycle``), ``stiff film`` (K_oil above 10 K_d: K_c within 9 % of K_d, the
         film's stiffness not informative, as in the dynamics), ``EHL regime`` (docs/model.md
         section 8: force > 5 % and |u_e| > 5 % of their cycle maxima), ``unloaded`` (force

@@ -805,11 +805,9 @@ def step_entry(result):
     if not result.step_warning:
         return None
     st = result.settings
-    f = np.asarray(result.natural_frequencies_hz)
-    top = float(f[(f > 0.0) & (f <= st.cutoff_frequency_hz)].max())
     return (
         1.0 / (st.steps_per_period * st.time_step),
-        top,
+        _top_mode(result.natural_frequencies_hz, st.cutoff_frequency_hz),
         float(st.cam_step_deg),
         float(st.cutoff_frequency_hz),
         float(st.steps_per_period),
@@ -825,19 +823,16 @@ def step_check(
     ``dynamics``: :func:`prepare`'s result; the other arguments as :func:`simulate`'s."""
     speed = V.positive("cam_speed_rpm", cam_speed_rpm, "r/min")
     step = V.positive("cam_step_deg", cam_step_deg, "deg")
-    n_steps = max(int(round(360.0 / step)), 8)
-    omega = speed * TWO_PI / 60.0
-    dt = TWO_PI / n_steps / omega
-    freqs = np.asarray(dynamics.natural_frequencies_hz, dtype=float)
+    n_steps, omega, dt = _step_grid(step, speed)
+    freqs = dynamics.natural_frequencies_hz
     message, _ = _check_step(
         freqs, dt, omega, cutoff_frequency_hz, steps_per_period, dynamics.alpha, dynamics.beta
     )
     if message is None:
         return None
-    top = float(freqs[(freqs > 0.0) & (freqs <= cutoff_frequency_hz)].max())
     return (
         1.0 / (steps_per_period * dt),
-        top,
+        _top_mode(freqs, cutoff_frequency_hz),
         360.0 / n_steps,
         float(cutoff_frequency_hz),
         float(steps_per_period),
@@ -902,9 +897,23 @@ def _buckling_warning(column, margin):
     )
 
 
-def _check_step(freqs, dt, omega, cutoff_hz, steps_per_period, alpha, beta):
+def _step_grid(cam_step_deg, cam_speed_rpm):
+    """The run's grid: (steps per revolution, 360 deg over a whole number of at least 8 steps;
+    the cam speed [rad/s]; the time step [s])."""
+    n_steps = max(int(round(360.0 / cam_step_deg)), 8)
+    omega = cam_speed_rpm * TWO_PI / 60.0
+    return n_steps, omega, TWO_PI / n_steps / omega
+
+
+def _top_mode(freqs, cutoff_hz):
+    """The train's highest mode at or below the cut-off [Hz] (0 if none)."""
+    freqs = np.asarray(freqs, dtype=float)
     below = freqs[(freqs > 0.0) & (freqs <= cutoff_hz)]
-    f_top = float(below.max()) if below.size else 0.0
+    return float(below.max()) if below.size else 0.0
+
+
+def _check_step(freqs, dt, omega, cutoff_hz, steps_per_period, alpha, beta):
+    f_top = _top_mode(freqs, cutoff_hz)
     dt_needed = 1.0 / (steps_per_period * f_top) if f_top > 0 else math.inf
     step_needed_deg = math.degrees(omega * dt_needed)
     message = None
@@ -1234,10 +1243,7 @@ def simulate(
     oil = bool(getattr(law, "oil_film", oil_film))
     squeeze = bool(getattr(law, "eta0", None) is not None)
 
-    n_steps = max(int(round(360.0 / step_deg)), 8)
-    dtheta = TWO_PI / n_steps
-    omega = speed * TWO_PI / 60.0
-    dt = dtheta / omega
+    n_steps, omega, dt = _step_grid(step_deg, speed)
     step_message, step_needed = _check_step(
         dynamics.natural_frequencies_hz,
         dt,
@@ -1665,8 +1671,7 @@ def time_one_cycle(
     start_state (X, state at the start of the timed cycle, to time another law from it).
     """
     speed = V.positive("cam_speed_rpm", cam_speed_rpm, "r/min")
-    n_steps = max(int(round(360.0 / cam_step_deg)), 8)
-    omega = speed * TWO_PI / 60.0
+    n_steps, omega, _ = _step_grid(cam_step_deg, speed)
     train = dynamics.case.train
     threshold = 0.01 * float(train.spring_preload) * float(train.rocker_ratio)
     oil = bool(getattr(law, "oil_film", True))
