@@ -184,11 +184,13 @@ def test_default_surfaces_never_reach_the_boundary_limit_while_a_film_exists(cas
 
 def test_stribeck_curves_against_gelinck_and_schippers_trend(case):
     """notebook 04's Stribeck figure (docs/model.md section 5.2). At the light load the
-    asperities can hold, the three regimes of Gelinck & Schipper's line contacts: a boundary
-    plateau (asperities carry most of the load, friction near their share of the boundary
-    coefficient), the mixed drop to a minimum between 0.1 and 1 m/s, and the full film's rise
-    with speed. The default contact does not show them, as the docs say: at the nose friction
-    only rises (0.045 to 0.11, the asperities under 8 %), on the base circle it falls mildly."""
+    asperities can hold, the three regimes of Gelinck & Schipper's line contacts: towards the
+    boundary plateau at low speed (asperities carry most of the load, friction their share of
+    the boundary coefficient, rising towards it as the speed falls; no film frozen at the
+    evaluator's floor), the mixed drop to a minimum between 0.1 and 1 m/s, and the full
+    film's rise with speed. The default contact does not show them, as the docs say: at the
+    nose friction only rises (0.045 to 0.11, the asperities under 8 %), on the base circle it
+    falls mildly."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -202,8 +204,12 @@ def test_stribeck_curves_against_gelinck_and_schippers_trend(case):
         light[k].to_numpy() for k in ("friction coefficient [-]", "asperity load share [-]")
     )
     u = light.index.to_numpy()
-    assert share[0] > 0.5 and 0.5 * mu_b < mu[0] < mu_b, "the boundary plateau"
+    assert share[0] > 0.75 and mu[0] < mu_b, "the asperities carry most of the load"
+    assert mu[0] == pytest.approx(mu_b * share[0], rel=0.05), "their boundary friction rules"
     k = int(np.argmin(mu))
+    assert np.all(np.diff(mu[: k + 1]) < 0.0), "friction rises towards mu_b as the speed falls"
+    for c in named.values():
+        assert not c["flag"].str.contains("entrainment floor").any(), "no film frozen at a floor"
     assert 0.1 < u[k] < 1.0 and mu[k] < 0.15 * mu[0], f"the mixed drop: {mu[k]:.4f} at {u[k]:.2f}"
     assert mu[-1] > 4.0 * mu[k] and share[-1] < 1e-6, "the full film's rise"
     assert np.all(np.diff(share) <= 1e-6), "the asperities' share falls with speed"

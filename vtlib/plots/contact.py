@@ -397,6 +397,22 @@ def dry_stiffness_lookup_figure(case, contact_force_N=375.0, radius_mm=19.0):
 # ---------------------------------------------------------------- mixed lubrication
 
 
+STRIBECK_FLOOR = 1e-6
+"""The EHL evaluator's entrainment floor [m/s] in the Stribeck figure: below the film image's
+speed u_e/gamma_1^2 at its slowest point (about 1e-4 m/s at 3 mm/s with 81 % of the load on
+the asperities), so the curve's film follows the speed and is not frozen at a floor."""
+
+OUTSIDE_TABLE_FLAGS = ("clamped", "entrainment floor")
+"""The evaluator's flags of a film taken from outside its table: held or continued at an edge
+(``clamped``), or frozen at its entrainment floor."""
+
+
+def outside_table(flags):
+    """Where a flag column says the film comes from outside the evaluator's table (bool)."""
+    flags = pd.Series(flags).astype(str)
+    return np.array([any(f in text for f in OUTSIDE_TABLE_FLAGS) for text in flags], dtype=bool)
+
+
 def stribeck_figure(
     case,
     entrainment_speeds=None,
@@ -408,8 +424,13 @@ def stribeck_figure(
     radius, the rigid train's force there at ``nose_speed_rpm``) and on the base circle (the
     preload through the rocker ratio), and, as the contrast, a light load (the asperities'
     pressure at zero separation, K' E' F_5/2(0), over the Hertz width: the load they can hold
-    above the mean planes). The EHL evaluator's floor is 1 mm/s; below its speed range it
-    continues with Moes's formula (flagged clamped).
+    above the mean planes). Outside its speed range the EHL evaluator continues with Moes's
+    formula (flagged clamped); its entrainment floor is set to ``STRIBECK_FLOOR``, below the
+    speeds the load sharing's film image runs at (u_e/gamma_1^2), so no film is frozen at a
+    floor. Crosses mark the speeds where the film comes from outside the evaluator's table
+    (``OUTSIDE_TABLE_FLAGS``: there the curve is the continuation, not a solved film). The
+    curves are steady: the evaluator's reversal flag below 0.1 m/s, meant for the cam's
+    passing u_e, does not apply to them.
 
     Returns
     -------
@@ -424,7 +445,7 @@ def stribeck_figure(
         raise ValueError("stribeck_figure needs the case's asperity data (cam tappet surfaces)")
     if entrainment_speeds is None:
         entrainment_speeds = np.geomspace(3e-3, 20.0, 40)
-    film = ehl.film_evaluator(case.lubricant, g.e_prime, entrainment_floor=1e-3).evaluate
+    film = ehl.film_evaluator(case.lubricant, g.e_prime, entrainment_floor=STRIBECK_FLOOR).evaluate
     sharing = LoadSharing(film, g.e_prime, rough, "central")
     r_nose = nose_radius(case)
     f_nose = float(dynamics.rigid_train_force(case, np.pi, nose_speed_rpm))
@@ -453,6 +474,14 @@ def stribeck_figure(
         axes[0].semilogx(u, c["friction coefficient, asperities [-]"], color=f"C{k}", ls=":")
         axes[1].semilogx(u, c["asperity load share [-]"], color=f"C{k}")
         lam_ax.loglog(u, c["lambda [-]"], color=f"C{k}", ls="--", lw=0.8)
+        outside = outside_table(c["flag"])
+        for ax, col in (
+            (axes[0], "friction coefficient [-]"),
+            (axes[1], "asperity load share [-]"),
+        ):
+            ax.plot(u[outside], c[col].to_numpy()[outside], "x", color=f"C{k}", ms=4)
+    if any(outside_table(c["flag"]).any() for c in curves.values()):
+        axes[0].plot([], [], "kx", ms=4, label="film from outside the EHL table (continued)")
     axes[0].axhline(rough.boundary_friction, color="k", lw=0.6, ls="-.")
     axes[0].set_ylabel("friction coefficient [-]\n(dotted: the asperities' part)")
     axes[1].set_ylabel("asperity load share [-]")
