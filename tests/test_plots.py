@@ -106,6 +106,10 @@ def test_engineering_units_of_a_table():
     assert shown["h_min [nm]"].tolist() == [35.0, 95.7]
     html = readable.styled(frame).to_html()
     assert "95.7" in html and "h_min [nm]" in html
+    # a count keeps every digit; a measured number its significant ones
+    counts = pd.DataFrame({"angles": [115, 89], "error [%]": [0.2411, 2.271]})
+    html = readable.styled(counts, digits=2).to_html()
+    assert ">115<" in html and ">0.24<" in html and ">2.3<" in html and ">120<" not in html
 
 
 def test_the_shaded_regimes_have_a_key_and_a_dry_film_panel_says_why(case):

@@ -140,6 +140,8 @@ def test_film_sliders_move_the_film(case):
     widgets.control(w, "contact_force_N").value = 2000.0
     # more load, thinner minimum film (h_c barely moves on this piezoviscous-rigid flank)
     assert w.result["h_min [m]"] < base["h_min [m]"], "more load must thin the minimum film"
+    # the film's share of the approach falls with load: the default K_oil is a positive spring
+    assert w.result["h_s [m]"] < base["h_s [m]"] and base["K_oil [N/m]"] > 0.0
     widgets.control(w, "cam_speed_rpm").value = 3500.0
     thin = w.result["h_c [m]"]
     widgets.control(w, "viscosity_factor").value = 2.0

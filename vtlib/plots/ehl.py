@@ -527,7 +527,8 @@ def single_contact_figure(
     Returns
     -------
     (Figure, DataFrame of the film's numbers: one column ``value`` indexed by ``quantity``,
-    ``h_c [m]``, ``h_min [m]``, ``p_max [Pa]``, ``K_oil [N/m]``, ``lambda [-]``, ``M [-]``)
+    ``h_s [m]`` (the film's share of the approach), ``h_c [m]``, ``h_min [m]``, ``p_max [Pa]``,
+    ``K_oil [N/m]`` (-L dw/dh_s, the default definition), ``lambda [-]``, ``M [-]``)
     """
     g = case.train.cam_tappet
     base = case.lubricant
@@ -538,19 +539,20 @@ def single_contact_figure(
     ue, us = float(k.entrainment_velocity[0]), float(k.sliding_velocity[0])
     w = contact_force_N / g.cam_width
     r = ehl.solve_line_contact(w, R, g.e_prime, ue, us, lub, roughness=g.composite_roughness)
-    k_oil = -g.cam_width / r.dh_c_dw
+    k_oil = r.k_oil(g.cam_width)  # -L dw/dh_s, the default film definition
     fig, ax = plt.subplots(figsize=(7, 3.4))
     draw_contact(
         r,
         ax=ax,
         title=f"{cam_angle_deg:.0f} deg, {cam_speed_rpm:.0f} r/min, "
         f"{contact_force_N:.0f} N, R = {R * 1e3:.1f} mm, u_e = {ue:.2f} m/s\n"
-        f"h_c {r.h_c * 1e6:.3g} µm, h_min {r.h_min * 1e6:.3g} µm, "
-        f"p_max {r.p_max / 1e9:.3g} GPa, K_oil {k_oil / 1e6:.3g} MN/m, "
+        f"h_s {r.h_s * 1e6:.3g} µm, h_c {r.h_c * 1e6:.3g} µm, h_min {r.h_min * 1e6:.3g} µm, "
+        f"p_max {r.p_max / 1e9:.3g} GPa, K_oil(h_s) {k_oil / 1e6:.3g} MN/m, "
         f"lambda {r.lambda_ratio:.3g}",
     )
     fig.tight_layout()
     values = {
+        "h_s [m]": r.h_s,
         "h_c [m]": r.h_c,
         "h_min [m]": r.h_min,
         "p_max [Pa]": r.p_max,

@@ -116,12 +116,14 @@ def engineering(data, digits=4):
 
 def styled(frame, digits=3, caption=None):
     """A pandas Styler of ``frame`` in engineering units: numbers with ``digits`` significant
-    digits, missing values as a dash, the index hidden where it is a plain range, for a
-    compact notebook table."""
+    digits, integers (counts) in full, missing values as a dash, the index hidden where it is
+    a plain range, for a compact notebook table."""
     table = engineering(frame, digits=digits)
 
     def shown(v):
         if not _is_number(v):
+            return str(v)
+        if isinstance(v, int | np.integer):
             return str(v)
         return "–" if np.isnan(v) else number(v, digits)
 
