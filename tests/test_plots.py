@@ -138,6 +138,25 @@ def test_the_shaded_regimes_have_a_key_and_a_dry_film_panel_says_why(case):
     assert any("no oil film" in t.get_text() for t in film_panel.texts), "the dry film panel"
 
 
+def test_speed_figure_draws_the_main_events_peak_and_the_cycles_apart(case):
+    """Notebook 05's speed figure: the peak over the main event (kinematic lift above 10 % of
+    its maximum), as its docstring says, and the whole cycle's peak beside it."""
+    _, data = plots.dynamics.speed_figure(
+        case, cam_speeds_rpm=(3500.0,), cam_step_deg=0.5, jump_speed_rpm=2190.0, max_cycles=2
+    )
+    run = dynamics.simulate(case, 3500.0, 0.5, max_cycles=2, warn=False).frame
+    kin = run["kinematic valve lift [m]"]
+    event = run.loc[kin > 0.1 * kin.max(), "contact force [N]"]
+    row = data.loc[3500.0]
+    assert row["peak event contact force [N]"] == pytest.approx(event.max(), rel=1e-12)
+    assert row["peak cycle contact force [N]"] == pytest.approx(
+        run["contact force [N]"].max(), rel=1e-12
+    )
+    assert row["peak cycle contact force [N]"] > 2.0 * row["peak event contact force [N]"], (
+        "above the jump the landings' impacts exceed the event's peak"
+    )
+
+
 def _shade_colours(ax):
     """The RGB colours of an Axes' patches (its shades and bands)."""
     return {tuple(np.round(p.get_facecolor()[:3], 6)) for p in ax.patches if p.get_fill()}

@@ -1127,7 +1127,7 @@ SYNTHETIC_CAM_STEP_DEG = 0.2
 the run repeats at 0.2 deg (three cycles) and its filtered stress follows the two parameters
 smoothly; at 1 deg it does not repeat and a 2 % change of the pivot stiffness moves the stress
 more than a 10 % change (0.30 % against 0.17 % of the peak), so a fit there misses the truth by
-tens of its own standard uncertainties."""
+8 and 20 of its own standard uncertainties (0.074 and 0.81 for 0.08 and 0.6)."""
 
 
 def with_damping_and_pivot(case, params):

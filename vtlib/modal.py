@@ -39,8 +39,9 @@ class ModalResult:
     @property
     def frame(self) -> pd.DataFrame:
         """One row per mode (1-based index ``mode``): frequency, angular frequency, period and
-        the DOF that moves most (in the mode's kinetic energy, so translations and rotations
-        compare)."""
+        the DOF of the mass-normalised shape's largest entry (``largest motion``; a rotation's
+        entry is large by its small inertia, so it can name a rotation whose kinetic energy
+        is small)."""
         return pd.DataFrame(
             {
                 "frequency [Hz]": self.frequencies,

@@ -367,7 +367,8 @@ def speed_figure(
     max_cycles=None,
 ):
     """Peak and lowest contact force over the main event (kinematic lift above 10 % of its
-    maximum) against cam speed, with the jump speed marked.
+    maximum) against cam speed, with the jump speed marked, and the whole cycle's peak (the
+    flank's acceleration pulse below the jump; the landings' impacts above it).
 
     Parameters
     ----------
@@ -377,14 +378,14 @@ def speed_figure(
 
     Returns
     -------
-    (Figure, DataFrame indexed by ``cam_speed [rpm]``: peak and lowest event force [N], the
-    jump speed)
+    (Figure, DataFrame indexed by ``cam_speed [rpm]``: the main event's peak and lowest force,
+    the whole cycle's peak [N], the jump speed)
     """
     if jump_speed_rpm is None:
         jump_speed_rpm = search_jump_speed(case, jump_tolerance_rpm, cam_step_deg)
     prepared = dynamics.prepare(case)
     speeds = np.asarray(cam_speeds_rpm, dtype=float)
-    peaks, lows = [], []
+    peaks, lows, cycle_peaks = [], [], []
     for rpm in speeds:
         limit = {} if max_cycles is None else {"max_cycles": max_cycles}
         f = dynamics.simulate(
@@ -392,11 +393,22 @@ def speed_figure(
         ).frame
         kin = f["kinematic valve lift [m]"]
         event = kin > 0.1 * kin.max()
-        peaks.append(f["contact force [N]"].max())
+        peaks.append(f.loc[event, "contact force [N]"].max())
         lows.append(f.loc[event, "contact force [N]"].min())
+        cycle_peaks.append(f["contact force [N]"].max())
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.plot(speeds, peaks, "o-", label="peak")
-    ax.plot(speeds, lows, "s-", label="lowest over the event")
+    ax.plot(speeds, peaks, "o-", label="peak over the main event")
+    ax.plot(speeds, lows, "s-", label="lowest over the main event")
+    # the cycle's peak can be a landing's impact many times the event's: marked off the scale
+    top = 1.3 * max(max(peaks), 1.0)
+    shown = np.minimum(cycle_peaks, top)
+    ax.plot(speeds, shown, "^:", color="0.45", label="peak over the cycle (impacts too)")
+    for x, y in zip(speeds, cycle_peaks, strict=True):
+        if y > top:
+            label = f"{y / 1e3:.3g} kN, off the scale"
+            ax.annotate(label, (x, top), xytext=(-4, -14), textcoords="offset points",
+                        ha="right", fontsize=7, color="0.35")  # fmt: skip
+    ax.set_ylim(0.0, 1.05 * top)
     ax.axvline(jump_speed_rpm, color="k", ls=":", label=f"jump {jump_speed_rpm:.0f} r/min")
     ax.set_xlabel("cam speed [r/min]")
     ax.set_ylabel("contact force [N]")
@@ -404,7 +416,11 @@ def speed_figure(
     ax.grid(alpha=0.3)
     fig.tight_layout()
     data = pd.DataFrame(
-        {"peak contact force [N]": peaks, "lowest event contact force [N]": lows},
+        {
+            "peak event contact force [N]": peaks,
+            "lowest event contact force [N]": lows,
+            "peak cycle contact force [N]": cycle_peaks,
+        },
         index=pd.Index(speeds, name="cam_speed [rpm]"),
     )
     data["jump speed of the train [rpm]"] = jump_speed_rpm

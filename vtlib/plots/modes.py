@@ -369,7 +369,7 @@ def surge_figure(case, n_modes=6, n_orders=40, cam_speed_range_rpm=(0.0, 4000.0)
             for i, f in enumerate(modal.natural_frequencies(divided).frequencies[:n_modes])
         ),
         *(
-            ("train, spring as one element (paper)", i + 1, f)
+            ("train, spring as one element (the paper's layout)", i + 1, f)
             for i, f in enumerate(modal.natural_frequencies(paper).frequencies[:n_modes])
         ),
         *(("spring alone, FE", n, f) for n, f in surge["FE [Hz]"].items()),

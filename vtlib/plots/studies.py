@@ -95,27 +95,29 @@ def speed_study_figure(sweep, *, films=None):
             ):
                 k = s[col].to_numpy(dtype=float)
                 ax_k.plot(n, np.where(k > 0, k, np.nan) / 1e6, fmt, ms=3, color=colour, label=label)
-            ax_h.plot(
-                n, s["h_min min (EHL regime) [m]"] * 1e6, "o-", ms=3, color="C0", label="min h_min"
-            )
-            ax_l = ax_h.twinx()
-            ax_l.plot(
-                n, s["lambda min (EHL regime) [-]"], "s:", ms=3, color="C1", label="min lambda"
-            )
-            ax_l.set_ylabel("lambda = h_min / roughness [-]", color="C1")
+            h_min = s["h_min min (EHL regime) [m]"].to_numpy(dtype=float)
+            ax_h.plot(n, h_min * 1e6, "o-", ms=3, color="C0", label="min h_min")
+            # lambda = h_min / sigma is the same curve: a second scale, not a second line
+            ratio = s["lambda min (EHL regime) [-]"].to_numpy(dtype=float) / h_min
+            per_um = float(np.nanmedian(ratio)) * 1e-6  # lambda per micron
+            if np.isfinite(per_um) and per_um > 0:
+                ax_l = ax_h.secondary_yaxis(
+                    "right", functions=(lambda h, k=per_um: h * k, lambda lam, k=per_um: lam / k)
+                )
+                ax_l.set_ylabel("lambda = h_min / sigma [-]")
     for k, ax in enumerate(axes.ravel()):
         _mark_critical(ax, crit, label=(k == 1))
         ax.grid(True, alpha=0.3)
     ax_k.set_yscale("log")
-    ax_k.set_ylabel("K_oil over the EHL regime [MN/m] (> 0 shown)")
-    ax_k.set_title("Oil film stiffness")
+    ax_k.set_ylabel("K_oil, EHL regime [MN/m]")
+    ax_k.set_title("Oil film stiffness (values > 0 shown)")
     ax_k.legend(fontsize="small")
     ax_f.set_ylabel("peak contact force [N]\n(dotted: main event only)")
     ax_f.set_title("Cam-tappet contact force")
     ax_f.legend(fontsize="small")
-    ax_h.set_ylabel("min h_min over the EHL regime [µm]")
+    ax_h.set_ylabel("min h_min, EHL regime [µm]")
     ax_h.set_title("Minimum film thickness")
-    ax_d.set_ylabel("DTE: peak |.| (solid/dashed), RMS (dotted) [µm]")
+    ax_d.set_ylabel("DTE [µm]: peak |.|, RMS (dotted)")
     ax_d.set_title("Dynamic transmission error")
     ax_d.legend(fontsize="small")
     for ax in axes[1]:
@@ -521,7 +523,7 @@ def surge_comparison_figure(
         **kwargs,
     )
     count = case.train.spring.element_count
-    names = (f"spring in {count} elements", "spring as one element (paper)")
+    names = (f"spring in {count} elements", "spring as one element (the paper's layout)")
     fig, ax = plt.subplots(figsize=(7, 4.5))
     rows = {}
     for style, name, sw in (("-", names[0], sweep), ("--", names[1], paper)):
