@@ -90,7 +90,7 @@ def test_ramp_takes_up_the_lash():
 def test_eccentric_circle_has_constant_radius_of_curvature():
     e = 2.5e-3
     kin = cam.flat_tappet_kinematics(cam.EccentricCam(e), RB, 50.0, TH)
-    assert np.allclose(kin.radius_of_curvature, RB + e, rtol=1e-12), (
+    assert np.allclose(kin.radius_of_curvature, RB + e, rtol=1e-12, atol=0.0), (
         "eccentric circle: R = r_b + e exactly (round-off)"
     )
 

@@ -73,10 +73,17 @@ def test_camshaft_torque_and_power_from_the_traction(slow_pair, case):
         tr, f.loc[loaded, "film traction [N]"] + f.loc[loaded, "asperity traction [N]"],
         err_msg="traction = film shear + boundary friction",
     )  # fmt: skip
-    lift = f.loc[loaded, "cam lift [m]"]
-    torque, power = camshaft_friction(tr.to_numpy(), g.base_radius, lift, omega)
-    np.testing.assert_allclose(f.loc[loaded, "camshaft friction torque [N m]"], torque)
-    np.testing.assert_allclose(f.loc[loaded, "camshaft friction power [W]"], power)
+    lift = f.loc[loaded, "cam lift [m]"].to_numpy()
+    # the closed form written out: the traction's moment about the cam axis, the flat
+    # tappet's contact at r_b + s from it, and its power at the cam's speed
+    torque = np.abs(tr.to_numpy()) * (g.base_radius + lift)
+    np.testing.assert_allclose(f.loc[loaded, "camshaft friction torque [N m]"], torque, rtol=1e-6)
+    np.testing.assert_allclose(
+        f.loc[loaded, "camshaft friction power [W]"], torque * omega, rtol=1e-6
+    )
+    np.testing.assert_allclose(
+        camshaft_friction(tr.to_numpy(), g.base_radius, lift, omega), (torque, torque * omega)
+    )
     np.testing.assert_allclose(
         f.loc[loaded, "camshaft friction torque [N m]"],
         f.loc[loaded, "camshaft friction torque, film [N m]"]
