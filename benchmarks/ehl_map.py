@@ -1,9 +1,10 @@
 """EHL solver over Moes's map: M 1-1000 x L 0-20 x SRR {0, 2}, Roelands, Eyring tau0 10 MPa.
 
-Run from the repository root: ``python benchmarks/ehl_map.py [--workers 2]`` (about ten
-minutes on two cores). Each point is a cold solve of ``vtlib.ehl.solve_line_contact`` with its
-defaults at the speed number U = 1e-11 (the default oil's eta0, the default case's E',
-R = 20 mm), the pressure-viscosity coefficient set by L (``vtlib.ehl.reference.moes_state``);
+Run from the repository root: ``python benchmarks/ehl_map.py [--workers 2]`` (about
+2.5 minutes on two cores: 137 s measured). Each point is a cold solve of
+``vtlib.ehl.solve_line_contact`` with its defaults at the speed number U = 1e-11 (the
+default oil's eta0, the default case's E', R = 20 mm), the pressure-viscosity coefficient
+set by L (``vtlib.ehl.reference.moes_state``);
 Hertz pressures reach 6 GPa at M 1000. Prints the points that did not converge, the count
 that did and the time, against the same map with the Eyring factor evaluated the way that
 overflows (eta formed before the ratio eta/h), solved at the points of the top L row in the
