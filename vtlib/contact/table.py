@@ -622,7 +622,7 @@ def stiffness_over_cycle(
 
     from vtlib import ehl
     from vtlib.dynamics import prepare, rigid_train_force
-    from vtlib.dynamics.contact_law import STIFF_FILM_RATIO
+    from vtlib.dynamics.contact_law import stiff_film
 
     if case is None:
         from vtlib.case import load_case
@@ -672,8 +672,7 @@ def stiffness_over_cycle(
     k_c = np.full(F.shape, np.nan)
     ok = np.isfinite(k_oil) & ~negative & np.isfinite(k_d)
     k_c[ok] = combined_stiffness(k_oil[ok], k_d[ok])
-    stiff = np.isfinite(k_oil) & np.isfinite(k_d)
-    stiff[stiff] = k_oil[stiff] > STIFF_FILM_RATIO * k_d[stiff]
+    stiff = stiff_film(k_oil, k_d)  # the smooth film: K_fa is K_oil
     return pd.DataFrame(
         {
             "cam_angle [deg]": film["cam_angle [deg]"].to_numpy(),

@@ -745,6 +745,17 @@ STIFF_FILM_RATIO = 10.0
 """K_fa above this multiple of K_d: the film is much stiffer than the dry contact, K_c within
 9 % of K_d, and its stiffness is not informative ('stiff film')."""
 
+
+def stiff_film(k_fa, k_d):
+    """The ``stiff film`` flag: K_fa above ``STIFF_FILM_RATIO`` K_d (arrays [N/m]); False where
+    either is missing."""
+    import numpy as np
+
+    k_fa, k_d = np.asarray(k_fa, dtype=float), np.asarray(k_d, dtype=float)
+    with np.errstate(invalid="ignore"):
+        return np.isfinite(k_fa) & np.isfinite(k_d) & (k_fa > STIFF_FILM_RATIO * k_d)
+
+
 REGIMES = ("separated", "dry", "reversal", "boundary", "mixed", "full film")
 """The values of the frame's ``regime`` column, in the order they are decided."""
 
@@ -823,7 +834,7 @@ def frame_columns(law, infos, tappet_force, threshold, lift, base_radius, omega,
         cols["p_max"][k] = info.p_max
         flags[k] = "; ".join(f for f in (str(info.flag), note) if f)
     lam = cols["h_min"] / sigma if sigma else np.full(n, nan)
-    stiff = np.nan_to_num(cols["K_fa"], nan=0.0) > STIFF_FILM_RATIO * np.nan_to_num(cols["K_d"])
+    stiff = stiff_film(cols["K_fa"], cols["K_d"])
     tr_f = np.abs(cols["tr_f"]) * width
     tr_a = np.abs(cols["tr_a"]) * width
     traction = tr_f + tr_a
